@@ -1,0 +1,376 @@
+//! The scene and simulation classes, written once and instantiated for 2D and 3D.
+
+/// Defines `Scene{2,3}D` and `Simulation{2,3}D` for the dimension module `$d`.
+macro_rules! dimension_bindings {
+    ($d:ident, $Scene:ident, $Sim:ident, $scene_name:literal, $sim_name:literal) => {
+        mod $d {
+            use crate::convert::{point, rows, to_array2, values};
+            use crate::run::run_detached;
+            use floe_math::$d::{vector_from_slice, Vector, DIM};
+            use floe_sph::$d::elements::Elements;
+            use floe_sph::{GradientKind, KernelKind, Limiter, Order, RiemannKind, Transport};
+            use floe_step::$d::{SceneBuilder, Simulation};
+            use numpy::{PyArray1, PyArray2, PyReadonlyArray1, PyReadonlyArray2};
+            use pyo3::exceptions::PyValueError;
+            use pyo3::prelude::*;
+
+            fn vector(name: &str, v: &[f64]) -> PyResult<Vector> {
+                point(name, v, DIM)?;
+                Ok(vector_from_slice(v))
+            }
+
+            fn transport(name: &str) -> PyResult<Transport> {
+                match name {
+                    "lagrangian" => Ok(Transport::Lagrangian),
+                    "eulerian" => Ok(Transport::Eulerian),
+                    other => Err(PyValueError::new_err(format!("transport must be 'lagrangian' or 'eulerian', got {other:?}"))),
+                }
+            }
+
+            fn flat(vs: &[Vector]) -> Vec<f64> {
+                vs.iter().flat_map(|v| v.iter().copied()).collect()
+            }
+
+            /// A scene under construction (use `floe.Scene`, which checks the arguments).
+            #[pyclass(name = $scene_name, module = "floe._core")]
+            pub struct $Scene {
+                inner: Option<SceneBuilder>,
+            }
+
+            impl $Scene {
+                fn builder(&mut self) -> PyResult<&mut SceneBuilder> {
+                    self.inner.as_mut().ok_or_else(|| PyValueError::new_err("this scene was already built"))
+                }
+            }
+
+            #[pymethods]
+            impl $Scene {
+                /// An empty scene of particle spacing `dx` [m].
+                #[new]
+                fn new(dx: f64) -> PyResult<Self> {
+                    if !(dx.is_finite() && dx > 0.0) {
+                        return Err(PyValueError::new_err(format!("dx must be a positive number, got {dx}")));
+                    }
+                    Ok(Self { inner: Some(SceneBuilder::new(dx)) })
+                }
+
+                /// Sets every option at once (strings for the choices; `c0 = None` is automatic).
+                #[allow(clippy::too_many_arguments)]
+                #[pyo3(signature = (*, h_factor, kernel, c0, rho0, gamma, order, limiter, gradient, riemann, cfl, gravity, threads, domain))]
+                fn configure(
+                    &mut self,
+                    h_factor: f64,
+                    kernel: &str,
+                    c0: Option<f64>,
+                    rho0: f64,
+                    gamma: f64,
+                    order: u8,
+                    limiter: &str,
+                    gradient: &str,
+                    riemann: &str,
+                    cfl: f64,
+                    gravity: Vec<f64>,
+                    threads: usize,
+                    domain: Option<(Vec<f64>, Vec<f64>)>,
+                ) -> PyResult<()> {
+                    let gravity = vector("gravity", &gravity)?;
+                    let domain = match domain {
+                        Some((lo, hi)) => Some((vector("domain lower", &lo)?, vector("domain upper", &hi)?)),
+                        None => None,
+                    };
+                    let b = self.builder()?;
+                    let c = &mut b.config;
+                    c.h_factor = h_factor;
+                    c.kernel = match kernel {
+                        "wendland" => KernelKind::Wendland,
+                        "cubic_spline" => KernelKind::CubicSpline,
+                        k => return Err(PyValueError::new_err(format!("kernel must be 'wendland' or 'cubic_spline', got {k:?}"))),
+                    };
+                    c.rho0 = rho0;
+                    c.gamma = gamma;
+                    c.order = match order {
+                        1 => Order::First,
+                        2 => Order::Second,
+                        o => return Err(PyValueError::new_err(format!("order must be 1 or 2, got {o}"))),
+                    };
+                    c.limiter = match limiter {
+                        "minmod" => Limiter::Minmod,
+                        "van_leer" => Limiter::VanLeer,
+                        l => return Err(PyValueError::new_err(format!("limiter must be 'minmod' or 'van_leer', got {l:?}"))),
+                    };
+                    c.gradient = match gradient {
+                        "renormalised" => GradientKind::Renormalised,
+                        "plain" => GradientKind::Plain,
+                        g => return Err(PyValueError::new_err(format!("gradient must be 'renormalised' or 'plain', got {g:?}"))),
+                    };
+                    c.riemann = match riemann {
+                        "linearised" => RiemannKind::Linearised,
+                        "exact" => RiemannKind::Exact,
+                        r => return Err(PyValueError::new_err(format!("riemann must be 'linearised' or 'exact', got {r:?}"))),
+                    };
+                    c.cfl = cfl;
+                    b.c0 = c0;
+                    b.gravity = gravity;
+                    b.threads = threads;
+                    b.domain = domain;
+                    Ok(())
+                }
+
+                /// Adds a box tank's walls; returns the wall index.
+                fn add_box_walls(&mut self, lower: Vec<f64>, upper: Vec<f64>, open_top: bool) -> PyResult<usize> {
+                    let (lo, hi) = (vector("lower", &lower)?, vector("upper", &upper)?);
+                    self.builder()?.add_box_walls(lo, hi, open_top).map_err(PyValueError::new_err)
+                }
+
+                /// Adds a wall from element arrays (positions, normals into the fluid, sizes).
+                fn add_wall_elements(
+                    &mut self,
+                    name: &str,
+                    positions: PyReadonlyArray2<'_, f64>,
+                    normals: PyReadonlyArray2<'_, f64>,
+                    sizes: PyReadonlyArray1<'_, f64>,
+                ) -> PyResult<usize> {
+                    let p = rows("positions", &positions, DIM)?;
+                    let n = rows("normals", &normals, DIM)?;
+                    if n.len() != p.len() {
+                        return Err(PyValueError::new_err(format!("normals must have {} rows like positions, got {}", p.len(), n.len())));
+                    }
+                    let s = values("sizes", &sizes, Some(p.len()))?;
+                    let mut e = Elements::default();
+                    for k in 0..p.len() {
+                        let normal = vector_from_slice(&n[k]);
+                        if !(normal.norm() > 0.0) {
+                            return Err(PyValueError::new_err(format!("normal {k} of wall '{name}' is zero or not finite")));
+                        }
+                        e.push(vector_from_slice(&p[k]), normal, s[k], 0);
+                    }
+                    self.builder()?.add_wall(name, e).map_err(PyValueError::new_err)
+                }
+
+                /// Fills a box with fluid at rest; returns the number of particles.
+                fn fill_box(&mut self, lower: Vec<f64>, upper: Vec<f64>, transport_law: &str) -> PyResult<usize> {
+                    let (lo, hi) = (vector("lower", &lower)?, vector("upper", &upper)?);
+                    let t = transport(transport_law)?;
+                    self.builder()?.fill_box(lo, hi, t).map_err(PyValueError::new_err)
+                }
+
+                /// Adds fluid particles at the given points (one fill); returns how many.
+                fn add_fluid(&mut self, points: PyReadonlyArray2<'_, f64>, transport_law: &str) -> PyResult<usize> {
+                    let pts: Vec<Vector> = rows("points", &points, DIM)?.iter().map(|r| vector_from_slice(r)).collect();
+                    let t = transport(transport_law)?;
+                    self.builder()?.add_fluid(&pts, t).map_err(PyValueError::new_err)
+                }
+
+                /// Number of fluid particles added so far.
+                fn particle_count(&self) -> PyResult<usize> {
+                    Ok(self.inner.as_ref().map_or(0, |b| b.particle_count()))
+                }
+
+                /// Validates the scene and returns the simulation (the scene is consumed).
+                fn build(&mut self) -> PyResult<$Sim> {
+                    let b = self.inner.take().ok_or_else(|| PyValueError::new_err("this scene was already built"))?;
+                    let keep = b.clone();
+                    match b.build() {
+                        Ok(sim) => Ok($Sim { inner: sim }),
+                        Err(e) => {
+                            self.inner = Some(keep);
+                            Err(PyValueError::new_err(e))
+                        }
+                    }
+                }
+            }
+
+            /// A running simulation (use `floe.Simulation`, which wraps it).
+            #[pyclass(name = $sim_name, module = "floe._core")]
+            pub struct $Sim {
+                inner: Simulation,
+            }
+
+            #[pymethods]
+            impl $Sim {
+                /// Number of space dimensions.
+                #[getter]
+                fn dim(&self) -> usize {
+                    DIM
+                }
+                /// Simulated time [s].
+                #[getter]
+                fn time(&self) -> f64 {
+                    self.inner.time
+                }
+                /// Completed steps.
+                #[getter]
+                fn step_count(&self) -> u64 {
+                    self.inner.step
+                }
+                /// Last time step [s].
+                #[getter]
+                fn last_dt(&self) -> f64 {
+                    self.inner.last_dt
+                }
+                /// Worker threads.
+                #[getter]
+                fn threads(&self) -> usize {
+                    self.inner.threads()
+                }
+                /// Number of fluid particles.
+                #[getter]
+                fn n_particles(&self) -> usize {
+                    self.inner.particles.len()
+                }
+                /// Speed of sound c0 in use [m/s].
+                #[getter]
+                fn c0(&self) -> f64 {
+                    self.inner.solver.config.c0
+                }
+                /// Smoothing length h [m].
+                #[getter]
+                fn h(&self) -> f64 {
+                    self.inner.solver.kernel.h
+                }
+                /// Right-hand-side evaluations so far.
+                #[getter]
+                fn rhs_evaluations(&self) -> u64 {
+                    self.inner.rhs_evaluations
+                }
+                /// Pair interactions so far (each pair counted from both particles).
+                #[getter]
+                fn pair_evaluations(&self) -> u64 {
+                    self.inner.pair_evaluations
+                }
+                /// Bytes of memory per particle.
+                #[getter]
+                fn bytes_per_particle(&self) -> f64 {
+                    self.inner.bytes_per_particle()
+                }
+                /// Domain bounds (lower, upper) or None.
+                #[getter]
+                fn domain(&self) -> Option<(Vec<f64>, Vec<f64>)> {
+                    self.inner.domain.map(|(l, h)| (l.as_slice().to_vec(), h.as_slice().to_vec()))
+                }
+                /// Positions (n, dim) [m].
+                #[getter]
+                fn positions<'py>(&self, py: Python<'py>) -> PyResult<Bound<'py, PyArray2<f64>>> {
+                    to_array2(py, flat(&self.inner.particles.position), DIM)
+                }
+                /// Velocities (n, dim) [m/s].
+                #[getter]
+                fn velocities<'py>(&self, py: Python<'py>) -> PyResult<Bound<'py, PyArray2<f64>>> {
+                    let p = &self.inner.particles;
+                    let v: Vec<Vector> = (0..p.len()).map(|a| p.velocity(a)).collect();
+                    to_array2(py, flat(&v), DIM)
+                }
+                /// Densities (n,) [kg/m³].
+                #[getter]
+                fn density<'py>(&self, py: Python<'py>) -> Bound<'py, PyArray1<f64>> {
+                    let p = &self.inner.particles;
+                    PyArray1::from_vec(py, (0..p.len()).map(|a| p.density(a)).collect())
+                }
+                /// Pressures (n,) [Pa] from the Tait EOS.
+                #[getter]
+                fn pressure<'py>(&self, py: Python<'py>) -> Bound<'py, PyArray1<f64>> {
+                    let p = &self.inner.particles;
+                    let eos = &self.inner.solver.eos;
+                    PyArray1::from_vec(py, (0..p.len()).map(|a| eos.pressure(p.density(a))).collect())
+                }
+                /// Masses (n,) [kg] (per metre of span in 2D).
+                #[getter]
+                fn mass<'py>(&self, py: Python<'py>) -> Bound<'py, PyArray1<f64>> {
+                    PyArray1::from_slice(py, &self.inner.particles.mass)
+                }
+                /// Weights ω (volumes) (n,) [m^dim].
+                #[getter]
+                fn volume<'py>(&self, py: Python<'py>) -> Bound<'py, PyArray1<f64>> {
+                    PyArray1::from_slice(py, &self.inner.particles.volume)
+                }
+                /// Creation ids (n,).
+                #[getter]
+                fn ids<'py>(&self, py: Python<'py>) -> Bound<'py, PyArray1<u32>> {
+                    PyArray1::from_slice(py, &self.inner.particles.id)
+                }
+                /// Element centres (k, dim).
+                #[getter]
+                fn element_positions<'py>(&self, py: Python<'py>) -> PyResult<Bound<'py, PyArray2<f64>>> {
+                    to_array2(py, flat(&self.inner.elements.position), DIM)
+                }
+                /// Element normals into the fluid (k, dim).
+                #[getter]
+                fn element_normals<'py>(&self, py: Python<'py>) -> PyResult<Bound<'py, PyArray2<f64>>> {
+                    to_array2(py, flat(&self.inner.elements.normal), DIM)
+                }
+                /// Element sizes (k,).
+                #[getter]
+                fn element_sizes<'py>(&self, py: Python<'py>) -> Bound<'py, PyArray1<f64>> {
+                    PyArray1::from_slice(py, &self.inner.elements.size)
+                }
+                /// Wall index of every element (k,).
+                #[getter]
+                fn element_walls<'py>(&self, py: Python<'py>) -> Bound<'py, PyArray1<u32>> {
+                    PyArray1::from_slice(py, &self.inner.elements.wall)
+                }
+                /// Names of the walls.
+                #[getter]
+                fn wall_names(&self) -> Vec<String> {
+                    self.inner.walls.iter().map(|w| w.name.clone()).collect()
+                }
+                /// Total fluid mass.
+                fn total_mass(&self) -> f64 {
+                    self.inner.particles.total_mass()
+                }
+                /// Total fluid momentum.
+                fn total_momentum(&self) -> Vec<f64> {
+                    self.inner.particles.total_momentum().as_slice().to_vec()
+                }
+                /// Advances to time `t_end` without the GIL (Ctrl-C raises KeyboardInterrupt
+                /// between 0.2 s slices, leaving a consistent state).
+                fn advance(&mut self, py: Python<'_>, t_end: f64) -> PyResult<()> {
+                    if !t_end.is_finite() {
+                        return Err(PyValueError::new_err(format!("t_end must be finite, got {t_end}")));
+                    }
+                    let sim = &mut self.inner;
+                    run_detached(py, |slice| sim.advance_to(t_end, Some(slice)))
+                }
+                /// Takes exactly `n` steps without the GIL.
+                fn steps(&mut self, py: Python<'_>, n: u64) -> PyResult<()> {
+                    let sim = &mut self.inner;
+                    let mut left = n;
+                    run_detached(py, |slice| {
+                        let start = std::time::Instant::now();
+                        while left > 0 {
+                            sim.step(f64::INFINITY)?;
+                            left -= 1;
+                            if start.elapsed() >= slice {
+                                break;
+                            }
+                        }
+                        Ok(left == 0)
+                    })
+                }
+                /// Pressure on every element (3.73) for the current state.
+                fn element_pressures<'py>(&mut self, py: Python<'py>) -> Bound<'py, PyArray1<f64>> {
+                    let sim = &mut self.inner;
+                    let p = py.detach(|| sim.element_pressures());
+                    PyArray1::from_vec(py, p)
+                }
+                /// Force (walls, dim) and moment about `reference` of the fluid on every wall.
+                fn wall_loads<'py>(&mut self, py: Python<'py>, reference: Vec<f64>) -> PyResult<(Bound<'py, PyArray2<f64>>, Bound<'py, PyArray2<f64>>)> {
+                    let r = vector("reference", &reference)?;
+                    let sim = &mut self.inner;
+                    let loads = py.detach(|| sim.wall_loads(&r));
+                    let f: Vec<f64> = loads.iter().flat_map(|l| l.force.iter().copied().collect::<Vec<_>>()).collect();
+                    let m: Vec<f64> = loads.iter().flat_map(|l| floe_math::$d::angular_components(&l.moment)).collect();
+                    Ok((to_array2(py, f, DIM)?, to_array2(py, m, floe_math::$d::ANGULAR_DIM)?))
+                }
+                /// Right-hand side of the current state: (dx/dt, dω/dt, dm/dt, d(mu)/dt).
+                fn derivatives<'py>(&mut self, py: Python<'py>) -> PyResult<(Bound<'py, PyArray2<f64>>, Bound<'py, PyArray1<f64>>, Bound<'py, PyArray1<f64>>, Bound<'py, PyArray2<f64>>)> {
+                    let sim = &mut self.inner;
+                    let d = py.detach(|| sim.current_derivatives());
+                    Ok((to_array2(py, flat(&d.position), DIM)?, PyArray1::from_vec(py, d.volume), PyArray1::from_vec(py, d.mass), to_array2(py, flat(&d.momentum), DIM)?))
+                }
+            }
+        }
+        pub use $d::{$Scene, $Sim};
+    };
+}
+
+pub(crate) use dimension_bindings;

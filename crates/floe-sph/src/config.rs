@@ -1,0 +1,141 @@
+//! The fluid's settings, in one validated place.
+
+/// Smoothing kernel (thesis §3.3).
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum KernelKind {
+    /// Wendland C2, eq. 3.20 (default).
+    Wendland,
+    /// Cubic B-spline, eq. 3.19.
+    CubicSpline,
+}
+
+/// Spatial order of the pair states (METHOD-NOTES §4).
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum Order {
+    /// Particle states used as they are (very dissipative).
+    First,
+    /// MUSCL reconstruction to the pair midpoint with a slope limiter (default).
+    Second,
+}
+
+/// Slope limiter of the MUSCL reconstruction.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum Limiter {
+    /// minmod: the most dissipative TVD limiter (default).
+    Minmod,
+    /// van Leer's harmonic limiter.
+    VanLeer,
+}
+
+/// How particle gradients are computed (METHOD-NOTES §1).
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum GradientKind {
+    /// Difference form multiplied by the renormalisation matrix `L_a`: exact for linear fields
+    /// (default).
+    Renormalised,
+    /// Plain difference form `Σ_b ω_b (f_b − f_a) ∇_a W_ab`.
+    Plain,
+}
+
+/// Solver of the pair and wall Riemann problems (METHOD-NOTES §3, §6).
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum RiemannKind {
+    /// Linearised acoustic (VFRoe) solver (default).
+    Linearised,
+    /// Exact iterative solver for the Tait equation of state (Toro 1999).
+    Exact,
+}
+
+/// Transport velocity `u0` of a particle group (thesis §3.9).
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum Transport {
+    /// `u0 = u`: particles move with the fluid (default).
+    Lagrangian,
+    /// `u0 = 0`: particles stay where they are.
+    Eulerian,
+}
+
+/// Settings of the fluid scheme. Build it with [`FluidConfig::new`] and check it with
+/// [`FluidConfig::validate`] before use.
+#[derive(Clone, Debug, PartialEq)]
+pub struct FluidConfig {
+    /// Initial particle spacing Δx [m].
+    pub dx: f64,
+    /// Smoothing length over spacing, h/Δx (typically 1.2–1.5).
+    pub h_factor: f64,
+    /// Smoothing kernel.
+    pub kernel: KernelKind,
+    /// Reference density ρ0 [kg/m³].
+    pub rho0: f64,
+    /// Reference speed of sound c0 [m/s] (eq. 3.30: about 10× the largest flow speed).
+    pub c0: f64,
+    /// Tait exponent γ (eq. 3.28), 7 for water.
+    pub gamma: f64,
+    /// First or second order in space.
+    pub order: Order,
+    /// Slope limiter for second order.
+    pub limiter: Limiter,
+    /// Gradient operator used by the reconstruction.
+    pub gradient: GradientKind,
+    /// Riemann solver.
+    pub riemann: RiemannKind,
+    /// CFL number K of the acoustic time-step condition (METHOD-NOTES §7).
+    pub cfl: f64,
+}
+
+impl FluidConfig {
+    /// Defaults of METHOD-NOTES for a spacing `dx` and a speed of sound `c0`: Wendland,
+    /// h = 1.3 Δx, water (ρ0 = 1000, γ = 7), MUSCL with minmod and the renormalised gradient,
+    /// linearised Riemann solver, K = 0.5.
+    pub fn new(dx: f64, c0: f64) -> Self {
+        Self {
+            dx,
+            h_factor: 1.3,
+            kernel: KernelKind::Wendland,
+            rho0: 1000.0,
+            c0,
+            gamma: 7.0,
+            order: Order::Second,
+            limiter: Limiter::Minmod,
+            gradient: GradientKind::Renormalised,
+            riemann: RiemannKind::Linearised,
+            cfl: 0.5,
+        }
+    }
+
+    /// Smoothing length h [m].
+    pub fn h(&self) -> f64 {
+        self.h_factor * self.dx
+    }
+
+    /// Checks every setting; the error names the bad one and its value.
+    pub fn validate(&self) -> Result<(), String> {
+        fn positive(name: &str, v: f64) -> Result<(), String> {
+            if v.is_finite() && v > 0.0 {
+                Ok(())
+            } else {
+                Err(format!("{name} must be a positive finite number, got {v}"))
+            }
+        }
+        positive("dx", self.dx)?;
+        positive("c0", self.c0)?;
+        positive("rho0", self.rho0)?;
+        positive("cfl", self.cfl)?;
+        if !(self.h_factor.is_finite() && self.h_factor >= 0.5 && self.h_factor <= 4.0) {
+            return Err(format!(
+                "h_factor must lie in [0.5, 4], got {}",
+                self.h_factor
+            ));
+        }
+        if !(self.gamma.is_finite() && self.gamma >= 1.0) {
+            return Err(format!("gamma must be >= 1, got {}", self.gamma));
+        }
+        if self.cfl > 2.0 {
+            return Err(format!(
+                "cfl must be <= 2 (explicit scheme), got {}",
+                self.cfl
+            ));
+        }
+        Ok(())
+    }
+}

@@ -1,0 +1,138 @@
+//! Fluxes between two particles and between a particle and a boundary element
+//! (thesis 3.68–3.73, METHOD-NOTES §3–6).
+
+use super::elements::Elements;
+use super::gradient::Gradients;
+use super::kernel::Kernel;
+use super::math::{Matrix, Vector, DIM};
+use super::particles::Particles;
+use super::primitives::Primitives;
+use crate::config::{Limiter, Order, RiemannKind};
+use crate::eos::Tait;
+use crate::riemann::Side;
+
+/// Everything a flux needs to read, for one Runge–Kutta stage.
+pub struct FluxContext<'a> {
+    /// Conserved state (positions and weights are used).
+    pub particles: &'a Particles,
+    /// Primitive variables of the stage.
+    pub prims: &'a Primitives,
+    /// Gradients of the stage (ignored at first order).
+    pub grads: &'a Gradients,
+    /// Smoothing kernel.
+    pub kernel: &'a Kernel,
+    /// Equation of state.
+    pub eos: &'a Tait,
+    /// Spatial order.
+    pub order: Order,
+    /// Slope limiter.
+    pub limiter: Limiter,
+    /// Riemann solver.
+    pub riemann: RiemannKind,
+}
+
+/// What particle i receives from particle j: `dm_i/dt` and `d(mu)_i/dt` contributions
+/// (particle j receives exactly the opposite).
+#[derive(Clone, Copy, Debug)]
+pub struct PairFlux {
+    /// −ω_i ω_j 2 ρ* (u* − u0_ij)·∇_i W_ij.
+    pub mass: f64,
+    /// −ω_i ω_j 2 [ρ* u* ((u* − u0_ij)·∇_i W_ij) + P* ∇_i W_ij].
+    pub momentum: Vector,
+}
+
+#[inline]
+fn limited(limiter: Limiter, own: &Vector, pair: &Vector) -> Vector {
+    let mut out = Vector::zeros();
+    for k in 0..DIM {
+        out[k] = limiter.apply(own[k], pair[k]);
+    }
+    out
+}
+
+impl FluxContext<'_> {
+    /// Density and velocity of particle i reconstructed half-way towards j (MUSCL, §4), and
+    /// of j half-way towards i.
+    #[inline]
+    fn reconstruct(&self, i: usize, j: usize, dx: &Vector) -> (f64, Vector, f64, Vector) {
+        let p = self.prims;
+        let (rho_i, rho_j, u_i, u_j) = (p.density[i], p.density[j], p.velocity[i], p.velocity[j]);
+        if self.order == Order::First {
+            return (rho_i, u_i, rho_j, u_j);
+        }
+        let g = self.grads;
+        let d_rho = rho_j - rho_i;
+        let d_u = u_j - u_i;
+        let lim = self.limiter;
+        let rho_l = rho_i + 0.5 * lim.apply(g.density[i].dot(dx), d_rho);
+        let rho_r = rho_j - 0.5 * lim.apply(g.density[j].dot(dx), d_rho);
+        let u_l = u_i + 0.5 * limited(lim, &(g.velocity[i] * dx), &d_u);
+        let u_r = u_j - 0.5 * limited(lim, &(g.velocity[j] * dx), &d_u);
+        (rho_l, u_l, rho_r, u_r)
+    }
+
+    /// The flux particle i receives from particle j (eq. 3.68 with METHOD-NOTES §5 signs),
+    /// or `None` when they are not within 2h. The pair Riemann problem is posed along
+    /// `e = (x_j − x_i)/|x_j − x_i|`; the tangential velocity is upwinded on the contact wave
+    /// relative to the interface speed `u0_ij·e` (averaged when it sits on the interface,
+    /// which keeps the solution symmetric).
+    #[inline]
+    pub fn pair(&self, i: usize, j: usize) -> Option<PairFlux> {
+        let x = &self.particles.position;
+        let dx = x[j] - x[i];
+        let r2 = dx.norm_squared();
+        if r2 >= self.kernel.support_sq() || r2 == 0.0 {
+            return None;
+        }
+        let r = r2.sqrt();
+        let e = dx / r;
+        let f = self.kernel.gradient_factor(r);
+        // ∇_i W_ij = F r_ij = −F dx; e·∇_i W_ij = −F r (> 0).
+        let grad = dx * (-f);
+        let e_grad = -f * r;
+        let (rho_l, u_l, rho_r, u_r) = self.reconstruct(i, j, &dx);
+        let (ul, ur) = (u_l.dot(&e), u_r.dot(&e));
+        let star = self.riemann.solve(&Side::new(rho_l, ul, self.eos), &Side::new(rho_r, ur, self.eos), self.eos);
+        let u0 = (self.prims.transport[i] + self.prims.transport[j]) * 0.5;
+        let s = u0.dot(&e);
+        let tangential = if star.u > s {
+            u_l - e * ul
+        } else if star.u < s {
+            u_r - e * ur
+        } else {
+            (u_l - e * ul + u_r - e * ur) * 0.5
+        };
+        let u_star = e * star.u + tangential;
+        let coef = 2.0 * self.particles.volume[i] * self.particles.volume[j];
+        let flux_n = star.rho * (star.u - s) * e_grad;
+        Some(PairFlux { mass: -coef * flux_n, momentum: -(u_star * flux_n + grad * star.p) * coef })
+    }
+
+    /// State of particle a reconstructed to the point `target` (second order: along its
+    /// gradients; first order: unchanged).
+    #[inline]
+    pub fn extrapolate(&self, a: usize, target: &Vector) -> (f64, Vector) {
+        let p = self.prims;
+        if self.order == Order::First {
+            return (p.density[a], p.velocity[a]);
+        }
+        let d = target - self.particles.position[a];
+        let g: &Matrix = &self.grads.velocity[a];
+        (p.density[a] + self.grads.density[a].dot(&d), p.velocity[a] + g * d)
+    }
+
+    /// Star pressure of the wall partial Riemann problem between particle a and element k
+    /// (METHOD-NOTES §6): along `e = −n_k`, the right state is a's mirror image in the moving
+    /// wall (normal speed `2 u_k·e − u_a·e`); linearised, `P* = P_a + Z_a (u_a − u_k)·e`.
+    /// a's state is reconstructed to p_k at second order.
+    #[inline]
+    pub fn wall_star_pressure(&self, a: usize, k: usize, elements: &Elements) -> f64 {
+        let (rho, u) = self.extrapolate(a, &elements.position[k]);
+        let e = -elements.normal[k];
+        let un = u.dot(&e);
+        let wall_un = elements.velocity[k].dot(&e);
+        let left = Side::new(rho, un, self.eos);
+        let right = Side { u: 2.0 * wall_un - un, ..left };
+        self.riemann.solve(&left, &right, self.eos).p
+    }
+}

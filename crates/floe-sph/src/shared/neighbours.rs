@@ -1,0 +1,266 @@
+//! Neighbour search on a uniform grid (cells no smaller than the search radius), with
+//! neighbour lists stored compressed (CSR) and built in parallel; a naive O(N²) search is kept
+//! as the oracle of the tests.
+
+use super::math::{Vector, DIM};
+use rayon::prelude::*;
+
+/// Points sorted into the cells of a uniform grid covering their bounding box.
+#[derive(Clone, Debug, Default)]
+pub struct CellGrid {
+    origin: Vector,
+    inv_cell: f64,
+    dims: [usize; DIM],
+    /// `start[c]..start[c+1]` indexes `items` for cell c.
+    start: Vec<u32>,
+    /// Point indices in cell order (stable within a cell).
+    items: Vec<u32>,
+}
+
+impl CellGrid {
+    /// Sorts `points` into cells of size at least `min_cell`. If the points spread so far that
+    /// the grid would have more than about 8 cells per point, the cells are enlarged (still
+    /// correct, only slower): a particle that flies away must not exhaust memory.
+    pub fn build(points: &[Vector], min_cell: f64) -> Self {
+        let n = points.len();
+        if n == 0 {
+            return Self { start: vec![0, 0], inv_cell: 1.0 / min_cell, dims: [1; DIM], ..Self::default() };
+        }
+        let (lo, hi) = bounding_box(points);
+        let extent = hi - lo;
+        let max_cells = (8 * n + 64) as f64;
+        let mut cell = min_cell;
+        loop {
+            let total: f64 = (0..DIM).map(|i| (extent[i] / cell).floor() + 1.0).product();
+            if total <= max_cells {
+                break;
+            }
+            cell *= (total / max_cells).powf(1.0 / DIM as f64).max(1.01);
+        }
+        let mut dims = [1usize; DIM];
+        for (i, d) in dims.iter_mut().enumerate() {
+            *d = (extent[i] / cell).floor() as usize + 1;
+        }
+        let mut grid = Self { origin: lo, inv_cell: 1.0 / cell, dims, start: Vec::new(), items: Vec::new() };
+        let cells: Vec<u32> = points.par_iter().with_min_len(4096).map(|x| grid.linear(&grid.coords(x)) as u32).collect();
+        let total: usize = dims.iter().product();
+        let mut start = vec![0u32; total + 1];
+        for &c in &cells {
+            start[c as usize + 1] += 1;
+        }
+        for c in 0..total {
+            start[c + 1] += start[c];
+        }
+        let mut fill = start.clone();
+        let mut items = vec![0u32; n];
+        for (i, &c) in cells.iter().enumerate() {
+            items[fill[c as usize] as usize] = i as u32;
+            fill[c as usize] += 1;
+        }
+        grid.start = start;
+        grid.items = items;
+        grid
+    }
+
+    /// Point indices in cell order: a permutation that puts spatial neighbours close in memory.
+    pub fn cell_order(&self) -> &[u32] {
+        &self.items
+    }
+
+    #[inline]
+    fn coords(&self, x: &Vector) -> [isize; DIM] {
+        let mut c = [0isize; DIM];
+        for (i, ci) in c.iter_mut().enumerate() {
+            *ci = ((x[i] - self.origin[i]) * self.inv_cell).floor() as isize;
+        }
+        c
+    }
+
+    #[inline]
+    fn linear(&self, c: &[isize; DIM]) -> usize {
+        let mut idx = 0usize;
+        for i in (0..DIM).rev() {
+            idx = idx * self.dims[i] + c[i].clamp(0, self.dims[i] as isize - 1) as usize;
+        }
+        idx
+    }
+
+    /// Calls `f` with every point of the 3^d cells around `x` (a superset of the points within
+    /// one cell size of `x`).
+    #[inline]
+    pub fn for_each_candidate(&self, x: &Vector, mut f: impl FnMut(u32)) {
+        let c = self.coords(x);
+        let mut lo = [0isize; DIM];
+        let mut hi = [0isize; DIM];
+        for i in 0..DIM {
+            lo[i] = (c[i] - 1).max(0);
+            hi[i] = (c[i] + 1).min(self.dims[i] as isize - 1);
+            if lo[i] > hi[i] {
+                return;
+            }
+        }
+        let mut cur = lo;
+        loop {
+            // Scan the contiguous run of cells along axis 0 at once.
+            let mut first = cur;
+            first[0] = lo[0];
+            let mut last = cur;
+            last[0] = hi[0];
+            let (s, e) = (self.start[self.linear(&first)], self.start[self.linear(&last) + 1]);
+            for &j in &self.items[s as usize..e as usize] {
+                f(j);
+            }
+            // Advance the higher axes (odometer).
+            let mut axis = 1;
+            loop {
+                if axis >= DIM {
+                    return;
+                }
+                if cur[axis] < hi[axis] {
+                    cur[axis] += 1;
+                    break;
+                }
+                cur[axis] = lo[axis];
+                axis += 1;
+            }
+        }
+    }
+}
+
+/// Lower and upper corners of the bounding box of `points` (not empty).
+pub fn bounding_box(points: &[Vector]) -> (Vector, Vector) {
+    points.iter().fold((points[0], points[0]), |(lo, hi), x| (lo.inf(x), hi.sup(x)))
+}
+
+/// For every query point, the indices of the points closer than a radius, stored compressed.
+#[derive(Clone, Debug, Default)]
+pub struct NeighbourList {
+    offsets: Vec<u32>,
+    indices: Vec<u32>,
+}
+
+impl NeighbourList {
+    /// Neighbours within `radius` of every query, found through `grid` (built over `points`
+    /// with a cell no smaller than `radius`). With `skip_self`, query `a` does not list point `a`
+    /// (queries and points are then the same set).
+    pub fn build(queries: &[Vector], points: &[Vector], grid: &CellGrid, radius: f64, skip_self: bool) -> Self {
+        let r2 = radius * radius;
+        let scan = |a: usize, f: &mut dyn FnMut(u32)| {
+            let xa = queries[a];
+            grid.for_each_candidate(&xa, |j| {
+                if (skip_self && j as usize == a) || (points[j as usize] - xa).norm_squared() >= r2 {
+                    return;
+                }
+                f(j);
+            });
+        };
+        let counts: Vec<u32> = (0..queries.len())
+            .into_par_iter()
+            .with_min_len(512)
+            .map(|a| {
+                let mut n = 0u32;
+                scan(a, &mut |_| n += 1);
+                n
+            })
+            .collect();
+        let mut offsets = Vec::with_capacity(queries.len() + 1);
+        offsets.push(0u32);
+        for c in &counts {
+            offsets.push(offsets.last().unwrap() + c);
+        }
+        let mut indices = vec![0u32; *offsets.last().unwrap() as usize];
+        const BLOCK: usize = 512;
+        let mut blocks = Vec::new();
+        let mut rest: &mut [u32] = &mut indices;
+        for start in (0..queries.len()).step_by(BLOCK) {
+            let end = (start + BLOCK).min(queries.len());
+            let len = (offsets[end] - offsets[start]) as usize;
+            let (mine, others) = rest.split_at_mut(len);
+            blocks.push((start, end, mine));
+            rest = others;
+        }
+        blocks.into_par_iter().for_each(|(start, end, out)| {
+            let mut k = 0;
+            for a in start..end {
+                scan(a, &mut |j| {
+                    out[k] = j;
+                    k += 1;
+                });
+            }
+        });
+        Self { offsets, indices }
+    }
+
+    /// The neighbours of query `a`.
+    #[inline]
+    pub fn of(&self, a: usize) -> &[u32] {
+        &self.indices[self.offsets[a] as usize..self.offsets[a + 1] as usize]
+    }
+
+    /// Total number of stored (query, neighbour) pairs.
+    pub fn total(&self) -> usize {
+        self.indices.len()
+    }
+
+    /// Bytes held by the list.
+    pub fn bytes(&self) -> usize {
+        4 * (self.offsets.capacity() + self.indices.capacity())
+    }
+}
+
+/// The O(N²) oracle: neighbours within `radius` of every query, in increasing index order.
+pub fn naive_neighbours(queries: &[Vector], points: &[Vector], radius: f64, skip_self: bool) -> Vec<Vec<u32>> {
+    queries
+        .iter()
+        .enumerate()
+        .map(|(a, xa)| {
+            (0..points.len() as u32)
+                .filter(|&j| !(skip_self && j as usize == a) && (points[j as usize] - xa).norm_squared() < radius * radius)
+                .collect()
+        })
+        .collect()
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    fn cloud(n: usize, seed: u64) -> Vec<Vector> {
+        let mut s = seed;
+        let mut rand = move || {
+            s = s.wrapping_mul(6364136223846793005).wrapping_add(1442695040888963407);
+            (s >> 11) as f64 / (1u64 << 53) as f64
+        };
+        (0..n).map(|_| Vector::from_fn(|_, _| rand() * 3.0)).collect()
+    }
+
+    #[test]
+    fn grid_search_equals_naive_search() {
+        let pts = cloud(600, 7);
+        let radius = 0.45;
+        let grid = CellGrid::build(&pts, radius);
+        let list = NeighbourList::build(&pts, &pts, &grid, radius, true);
+        let oracle = naive_neighbours(&pts, &pts, radius, true);
+        for (a, expected) in oracle.iter().enumerate() {
+            let mut got = list.of(a).to_vec();
+            got.sort_unstable();
+            assert_eq!(&got, expected, "particle {a}");
+        }
+    }
+
+    #[test]
+    fn queries_outside_the_grid_and_far_outliers_work() {
+        let mut pts = cloud(300, 3);
+        pts.push(Vector::from_element(1e6)); // one particle far away: grid cells are enlarged
+        let queries = cloud(50, 11).into_iter().map(|q| q * 1.5 - Vector::from_element(0.7)).collect::<Vec<_>>();
+        let radius = 0.3;
+        let grid = CellGrid::build(&pts, radius);
+        let list = NeighbourList::build(&queries, &pts, &grid, radius, false);
+        let oracle = naive_neighbours(&queries, &pts, radius, false);
+        for (a, expected) in oracle.iter().enumerate() {
+            let mut got = list.of(a).to_vec();
+            got.sort_unstable();
+            assert_eq!(&got, expected, "query {a}");
+        }
+    }
+}

@@ -1,0 +1,195 @@
+//! Building a scene: fluid fills, walls and settings, validated before anything runs.
+
+use super::fill::{hydrostatic_pressure, lattice_in_box};
+use super::math::{Vector, DIM};
+use super::simulation::{Simulation, WallInfo};
+use super::sph::elements::Elements;
+use super::sph::neighbours::bounding_box;
+use super::sph::particles::Particles;
+use super::sph::wall_shapes;
+use floe_sph::{FluidConfig, Tait, Transport};
+use std::ops::Range;
+
+/// A scene under construction. Fills are put in hydrostatic equilibrium (with the exact Tait
+/// hydrostatic law) below their own free surface when the scene is built.
+#[derive(Clone, Debug)]
+pub struct SceneBuilder {
+    /// Fluid settings; `c0` is replaced by the automatic value when [`SceneBuilder::c0`] is None.
+    pub config: FluidConfig,
+    /// Speed of sound; None: `10 √(2 g H)` with H the deepest fill (METHOD-NOTES §2).
+    pub c0: Option<f64>,
+    /// Gravity [m/s²]; default −9.81 along the last (vertical) axis.
+    pub gravity: Vector,
+    /// Domain bounds; a particle outside them stops the run. None: the walls' bounding box
+    /// enlarged by two kernel supports (unbounded when there are no walls).
+    pub domain: Option<(Vector, Vector)>,
+    /// Worker threads (0: one per core).
+    pub threads: usize,
+    particles: Particles,
+    fills: Vec<(Range<usize>, f64)>,
+    elements: Elements,
+    walls: Vec<WallInfo>,
+}
+
+impl SceneBuilder {
+    /// An empty scene of particle spacing `dx` with the default settings.
+    pub fn new(dx: f64) -> Self {
+        let mut gravity = Vector::zeros();
+        gravity[DIM - 1] = -floe_math::STANDARD_GRAVITY;
+        Self {
+            config: FluidConfig::new(dx, f64::NAN),
+            c0: None,
+            gravity,
+            domain: None,
+            threads: 0,
+            particles: Particles::default(),
+            fills: Vec::new(),
+            elements: Elements::default(),
+            walls: Vec::new(),
+        }
+    }
+
+    /// Number of fluid particles so far.
+    pub fn particle_count(&self) -> usize {
+        self.particles.len()
+    }
+
+    /// Adds a wall made of `elements`; returns its index.
+    pub fn add_wall(&mut self, name: &str, elements: Elements) -> Result<usize, String> {
+        if elements.is_empty() {
+            return Err(format!("wall '{name}' has no elements"));
+        }
+        for k in 0..elements.len() {
+            let ok = (0..DIM).all(|i| elements.position[k][i].is_finite() && elements.normal[k][i].is_finite())
+                && elements.size[k].is_finite()
+                && elements.size[k] > 0.0;
+            if !ok {
+                return Err(format!("wall '{name}': element {k} has a non-finite position/normal or a non-positive size"));
+            }
+        }
+        let index = self.walls.len();
+        let start = self.elements.len();
+        self.elements.append(elements, index as u32);
+        self.walls.push(WallInfo { name: name.to_string(), elements: start..self.elements.len() });
+        Ok(index)
+    }
+
+    /// Adds the walls of a box tank (normals inside); returns the wall index.
+    pub fn add_box_walls(&mut self, lower: Vector, upper: Vector, open_top: bool) -> Result<usize, String> {
+        check_box("box walls", &lower, &upper)?;
+        let elements = wall_shapes::box_walls(lower, upper, self.config.dx, open_top);
+        self.add_wall("tank", elements)
+    }
+
+    /// Adds fluid particles of volume Δx^d at `points` as one fill; returns how many.
+    pub fn add_fluid(&mut self, points: &[Vector], transport: Transport) -> Result<usize, String> {
+        if points.is_empty() {
+            return Err("a fluid fill needs at least one particle".into());
+        }
+        for (k, p) in points.iter().enumerate() {
+            if !(0..DIM).all(|i| p[i].is_finite()) {
+                return Err(format!("fluid point {k} is not finite: {:?}", p.as_slice()));
+            }
+        }
+        let volume = self.config.dx.powi(DIM as i32);
+        let start = self.particles.len();
+        for p in points {
+            self.particles.push(*p, volume, 1.0, transport);
+        }
+        let up = self.up();
+        let surface = points.iter().map(|p| p.dot(&up)).fold(f64::NEG_INFINITY, f64::max) + 0.5 * self.config.dx;
+        self.fills.push((start..self.particles.len(), surface));
+        Ok(points.len())
+    }
+
+    /// Fills the box `lower`–`upper` with a lattice of spacing Δx; returns how many particles.
+    pub fn fill_box(&mut self, lower: Vector, upper: Vector, transport: Transport) -> Result<usize, String> {
+        check_box("fluid box", &lower, &upper)?;
+        let points = lattice_in_box(&lower, &upper, self.config.dx);
+        if points.is_empty() {
+            return Err(format!("fluid box {:?}–{:?} is thinner than one spacing dx = {}", lower.as_slice(), upper.as_slice(), self.config.dx));
+        }
+        self.add_fluid(&points, transport)
+    }
+
+    /// Unit vector against gravity (the last axis when there is no gravity).
+    fn up(&self) -> Vector {
+        let g = self.gravity.norm();
+        if g > 0.0 {
+            -self.gravity / g
+        } else {
+            let mut up = Vector::zeros();
+            up[DIM - 1] = 1.0;
+            up
+        }
+    }
+
+    /// Validates everything, sets c0, the hydrostatic state and the domain, and returns the
+    /// simulation. Errors name the bad value.
+    pub fn build(mut self) -> Result<Simulation, String> {
+        if self.particles.is_empty() {
+            return Err("the scene is empty: add fluid before building it".into());
+        }
+        if !(0..DIM).all(|i| self.gravity[i].is_finite()) {
+            return Err(format!("gravity must be finite, got {:?}", self.gravity.as_slice()));
+        }
+        let g = self.gravity.norm();
+        let up = self.up();
+        let deepest = self
+            .fills
+            .iter()
+            .map(|(r, s)| self.particles.position[r.clone()].iter().map(|p| s - p.dot(&up)).fold(0.0, f64::max))
+            .fold(0.0, f64::max);
+        self.config.c0 = match self.c0 {
+            Some(c0) => c0,
+            None if g > 0.0 => 10.0 * (2.0 * g * deepest).sqrt(),
+            None => return Err("c0 must be given when there is no gravity (no fill depth to scale it from)".into()),
+        };
+        self.config.validate()?;
+        if !self.elements.is_empty() {
+            let (lo, hi) = bounding_box(&self.elements.position);
+            for (a, p) in self.particles.position.iter().enumerate() {
+                if (0..DIM).any(|i| p[i] < lo[i] - 1e-9 || p[i] > hi[i] + 1e-9) {
+                    return Err(format!(
+                        "fluid particle {a} at {:?} lies outside every wall (walls span {:?} to {:?})",
+                        p.as_slice(),
+                        lo.as_slice(),
+                        hi.as_slice()
+                    ));
+                }
+            }
+        }
+        if let Some((lo, hi)) = &self.domain {
+            check_box("domain", lo, hi)?;
+        }
+        let domain = self.domain.or_else(|| {
+            (!self.elements.is_empty()).then(|| {
+                let (lo, hi) = bounding_box(&self.elements.position);
+                let margin = Vector::from_element(4.0 * self.config.h());
+                (lo - margin, hi + margin)
+            })
+        });
+        if let Some((lo, hi)) = &domain {
+            if let Some(a) = self.particles.position.iter().position(|p| (0..DIM).any(|i| p[i] < lo[i] || p[i] > hi[i])) {
+                return Err(format!("fluid particle {a} at {:?} lies outside the domain", self.particles.position[a].as_slice()));
+            }
+        }
+        let eos = Tait::new(self.config.rho0, self.config.c0, self.config.gamma);
+        for (range, surface) in &self.fills {
+            for a in range.clone() {
+                let depth = (surface - self.particles.position[a].dot(&up)).max(0.0);
+                let rho = eos.density(hydrostatic_pressure(depth, g, &eos));
+                self.particles.mass[a] = rho * self.particles.volume[a];
+            }
+        }
+        Simulation::new(self.config, self.gravity, domain, self.threads, self.particles, self.elements, self.walls)
+    }
+}
+
+fn check_box(what: &str, lower: &Vector, upper: &Vector) -> Result<(), String> {
+    if (0..DIM).all(|i| lower[i].is_finite() && upper[i].is_finite() && upper[i] > lower[i]) {
+        Ok(())
+    } else {
+        Err(format!("{what}: upper corner {:?} must exceed lower corner {:?} on every axis", upper.as_slice(), lower.as_slice()))
+    }
+}

@@ -1,0 +1,362 @@
+//! A running simulation: state, neighbour lists, the TVD RK3 step (METHOD-NOTES §7) and the
+//! checks that stop a run that goes wrong while keeping the last good state.
+
+use super::math::{moment, AngularVector, Vector, DIM};
+use super::sph::elements::Elements;
+use super::sph::neighbours::{CellGrid, NeighbourList};
+use super::sph::particles::{Derivatives, Particles};
+use super::sph::rhs::{FluidSolver, RhsSummary};
+use crate::error::{FailureKind, StepError};
+use floe_sph::FluidConfig;
+use rayon::prelude::*;
+use std::ops::Range;
+use std::time::{Duration, Instant};
+
+/// A named wall and the range of its elements.
+#[derive(Clone, Debug)]
+pub struct WallInfo {
+    /// Name given when the wall was added.
+    pub name: String,
+    /// Indices of its elements in [`Simulation::elements`].
+    pub elements: Range<usize>,
+}
+
+/// Force and moment (about a reference point) of the fluid on one wall (3.74, 4.9).
+#[derive(Clone, Copy, Debug)]
+pub struct WallLoad {
+    /// `F = −Σ_k s_k P_k n_k`.
+    pub force: Vector,
+    /// `τ = Σ_k (p_k − x_ref) × (−s_k P_k n_k)`.
+    pub moment: AngularVector,
+}
+
+/// Neighbour lists are built with this extra radius (fraction of 2h) and reused until some
+/// particle has moved half of it.
+const SKIN: f64 = 0.1;
+
+/// The simulation. Its particle arrays are reordered along the neighbour grid from time to
+/// time (for memory locality); `particles.id` keeps every particle's creation number.
+pub struct Simulation {
+    /// The fluid scheme.
+    pub solver: FluidSolver,
+    /// Current (last good) state.
+    pub particles: Particles,
+    /// Every wall element.
+    pub elements: Elements,
+    /// The walls.
+    pub walls: Vec<WallInfo>,
+    /// Simulated time [s].
+    pub time: f64,
+    /// Completed steps.
+    pub step: u64,
+    /// Last time step taken [s].
+    pub last_dt: f64,
+    /// Smallest time step allowed before the run is stopped [s].
+    pub min_dt: f64,
+    /// Domain bounds (None: unbounded).
+    pub domain: Option<(Vector, Vector)>,
+    pool: std::sync::Arc<rayon::ThreadPool>,
+    threads: usize,
+    stage: [Particles; 2],
+    derivatives: Derivatives,
+    pairs: NeighbourList,
+    wall_pairs: NeighbourList,
+    list_origin: Vec<Vector>,
+    /// Right-hand-side evaluations so far (three per step).
+    pub rhs_evaluations: u64,
+    /// Pair interactions visited so far, counted from both particles of a pair.
+    pub pair_evaluations: u64,
+}
+
+impl Simulation {
+    /// A simulation of `particles` between `elements`; see [`super::SceneBuilder`].
+    pub fn new(
+        config: FluidConfig,
+        gravity: Vector,
+        domain: Option<(Vector, Vector)>,
+        threads: usize,
+        particles: Particles,
+        elements: Elements,
+        walls: Vec<WallInfo>,
+    ) -> Result<Self, String> {
+        config.validate()?;
+        let pool = rayon::ThreadPoolBuilder::new()
+            .num_threads(threads)
+            .build()
+            .map_err(|e| format!("cannot start {threads} threads: {e}"))?;
+        let threads = pool.current_num_threads();
+        let pool = std::sync::Arc::new(pool);
+        let solver = FluidSolver::new(config, gravity);
+        let min_dt = 1e-4 * solver.config.cfl * solver.kernel.h / solver.config.c0;
+        let sim = Self {
+            solver,
+            particles,
+            elements,
+            walls,
+            time: 0.0,
+            step: 0,
+            last_dt: 0.0,
+            min_dt,
+            domain,
+            pool,
+            threads,
+            stage: [Particles::default(), Particles::default()],
+            derivatives: Derivatives::default(),
+            pairs: NeighbourList::default(),
+            wall_pairs: NeighbourList::default(),
+            list_origin: Vec::new(),
+            rhs_evaluations: 0,
+            pair_evaluations: 0,
+        };
+        sim.check_state(&sim.particles).map_err(|e| e.to_string())?;
+        Ok(sim)
+    }
+
+    /// Number of worker threads.
+    pub fn threads(&self) -> usize {
+        self.threads
+    }
+
+    fn list_radius(&self) -> f64 {
+        self.solver.kernel.support * (1.0 + SKIN)
+    }
+
+    /// Reorders the particles along the cell grid and rebuilds both neighbour lists.
+    fn rebuild_lists(&mut self, reorder: bool) {
+        let radius = self.list_radius();
+        let mut grid = CellGrid::build(&self.particles.position, radius);
+        if reorder {
+            let order = grid.cell_order().to_vec();
+            self.particles.permute(&order);
+            grid = CellGrid::build(&self.particles.position, radius);
+        }
+        let x = &self.particles.position;
+        self.pairs = NeighbourList::build(x, x, &grid, radius, true);
+        self.wall_pairs = if self.elements.is_empty() {
+            NeighbourList::build(x, &[], &CellGrid::build(&[], radius), radius, false)
+        } else {
+            let egrid = CellGrid::build(&self.elements.position, radius);
+            NeighbourList::build(x, &self.elements.position, &egrid, radius, false)
+        };
+        self.list_origin.clone_from(x);
+    }
+
+    fn lists_still_valid(&self, state: &Particles) -> bool {
+        let limit = 0.5 * SKIN * self.solver.kernel.support;
+        let worst = state
+            .position
+            .par_iter()
+            .zip(self.list_origin.par_iter())
+            .map(|(x, x0)| (x - x0).norm_squared())
+            .reduce(|| 0.0, f64::max);
+        worst < limit * limit
+    }
+
+    /// Prepares and evaluates the right-hand side of stage state `which` (None: the step
+    /// start state) into `self.derivatives`.
+    fn evaluate(&mut self, which: Option<usize>) -> RhsSummary {
+        let state = match which {
+            None => &self.particles,
+            Some(s) => &self.stage[s],
+        };
+        self.solver.prepare(state, &self.pairs);
+        let summary = self.solver.rhs(state, &self.elements, &self.pairs, &self.wall_pairs, &mut self.derivatives);
+        self.rhs_evaluations += 1;
+        self.pair_evaluations += self.pairs.total() as u64;
+        summary
+    }
+
+    /// Time step of METHOD-NOTES §7: `min(K h / max(c + |u − u0|), 0.25 √(h / |f|max))`.
+    fn time_step(&self, s: &RhsSummary) -> (f64, usize) {
+        let h = self.solver.kernel.h;
+        let acoustic = self.solver.config.cfl * h / s.max_signal_speed.0;
+        let force = if s.max_acceleration.0 > 0.0 { 0.25 * (h / s.max_acceleration.0).sqrt() } else { f64::INFINITY };
+        if force < acoustic {
+            (force, s.max_acceleration.1)
+        } else {
+            (acoustic, s.max_signal_speed.1)
+        }
+    }
+
+    /// Advances one step of at most `max_dt`; returns the step taken. On failure the state
+    /// stays as it was before the step.
+    pub fn step(&mut self, max_dt: f64) -> Result<f64, StepError> {
+        let pool = self.pool.clone();
+        let result = pool.install(|| self.step_inner(max_dt));
+        if result.is_ok() {
+            self.step += 1;
+        }
+        result
+    }
+
+    fn step_inner(&mut self, max_dt: f64) -> Result<f64, StepError> {
+        self.rebuild_lists(self.step % 16 == 0);
+        for s in &mut self.stage {
+            s.clone_from(&self.particles);
+        }
+        let summary = self.evaluate(None);
+        let (dt_limit, limiting) = self.time_step(&summary);
+        if !(dt_limit >= self.min_dt) {
+            return Err(self.failure(
+                FailureKind::TimeStepCollapse,
+                limiting,
+                format!(
+                    "dt = {dt_limit:.3e} s < {:.3e} s (max signal speed {:.4e} m/s, max acceleration {:.4e} m/s²)",
+                    self.min_dt, summary.max_signal_speed.0, summary.max_acceleration.0
+                ),
+            ));
+        }
+        let dt = dt_limit.min(max_dt);
+        // U1 = Un + Δt L(Un)
+        let [s1, s2] = &mut self.stage;
+        s1.combine(0.0, &self.particles, 1.0, &self.particles, dt, &self.derivatives);
+        let _ = s2;
+        self.refresh_lists_for(0);
+        self.evaluate(Some(0));
+        // U2 = ¾ Un + ¼ (U1 + Δt L(U1))
+        let [s1, s2] = &mut self.stage;
+        s2.combine(0.75, &self.particles, 0.25, s1, dt, &self.derivatives);
+        self.refresh_lists_for(1);
+        self.evaluate(Some(1));
+        // Un+1 = ⅓ Un + ⅔ (U2 + Δt L(U2)), written into stage 0.
+        let [s1, s2] = &mut self.stage;
+        s1.combine(1.0 / 3.0, &self.particles, 2.0 / 3.0, s2, dt, &self.derivatives);
+        let next = std::mem::take(&mut self.stage[0]);
+        if let Err(e) = self.check_state(&next) {
+            self.stage[0] = next;
+            return Err(e);
+        }
+        self.stage[0] = std::mem::replace(&mut self.particles, next);
+        self.time += dt;
+        self.last_dt = dt;
+        Ok(dt)
+    }
+
+    /// Rebuilds the neighbour lists on stage state `s` if particles moved too far.
+    fn refresh_lists_for(&mut self, s: usize) {
+        if !self.lists_still_valid(&self.stage[s]) {
+            std::mem::swap(&mut self.particles, &mut self.stage[s]);
+            self.rebuild_lists(false);
+            std::mem::swap(&mut self.particles, &mut self.stage[s]);
+        }
+    }
+
+    fn failure(&self, kind: FailureKind, index: usize, detail: String) -> StepError {
+        let particle = self.particles.id.get(index).copied().unwrap_or(u32::MAX);
+        StepError { kind, particle, step: self.step, time: self.time, detail }
+    }
+
+    /// Checks a state for non-finite or non-positive values and for escaped particles.
+    fn check_state(&self, state: &Particles) -> Result<(), StepError> {
+        let bad = (0..state.len()).into_par_iter().find_first(|&a| {
+            let finite = (0..DIM).all(|i| state.position[a][i].is_finite() && state.momentum[a][i].is_finite());
+            !(finite && state.mass[a] > 0.0 && state.volume[a] > 0.0 && state.mass[a].is_finite() && state.volume[a].is_finite())
+        });
+        if let Some(a) = bad {
+            return Err(StepError {
+                kind: FailureKind::NonFinite,
+                particle: state.id[a],
+                step: self.step,
+                time: self.time,
+                detail: format!(
+                    "position {:?}, mass {:e}, volume {:e}, momentum {:?}",
+                    state.position[a].as_slice(),
+                    state.mass[a],
+                    state.volume[a],
+                    state.momentum[a].as_slice()
+                ),
+            });
+        }
+        if let Some((lo, hi)) = &self.domain {
+            let out = (0..state.len())
+                .into_par_iter()
+                .find_first(|&a| (0..DIM).any(|i| state.position[a][i] < lo[i] || state.position[a][i] > hi[i]));
+            if let Some(a) = out {
+                return Err(StepError {
+                    kind: FailureKind::Escaped,
+                    particle: state.id[a],
+                    step: self.step,
+                    time: self.time,
+                    detail: format!(
+                        "position {:?} outside the domain {:?} to {:?}",
+                        state.position[a].as_slice(),
+                        lo.as_slice(),
+                        hi.as_slice()
+                    ),
+                });
+            }
+        }
+        Ok(())
+    }
+
+    /// Steps until `t_end` is reached exactly (the last step is shortened), or until
+    /// `wall_limit` of wall-clock time has passed. Returns true when `t_end` was reached.
+    pub fn advance_to(&mut self, t_end: f64, wall_limit: Option<Duration>) -> Result<bool, StepError> {
+        let start = Instant::now();
+        let tol = 1e-12 * t_end.abs().max(1.0);
+        while self.time < t_end - tol {
+            self.step(t_end - self.time)?;
+            if let Some(limit) = wall_limit {
+                if start.elapsed() >= limit {
+                    return Ok(self.time >= t_end - tol);
+                }
+            }
+        }
+        Ok(true)
+    }
+
+    /// Pressure on every wall element (3.73) for the current state.
+    pub fn element_pressures(&mut self) -> Vec<f64> {
+        let pool = self.pool.clone();
+        pool.install(|| {
+            self.rebuild_lists(false);
+            self.solver.prepare(&self.particles, &self.pairs);
+            let radius = self.list_radius();
+            let grid = CellGrid::build(&self.particles.position, radius);
+            let element_pairs = NeighbourList::build(&self.elements.position, &self.particles.position, &grid, radius, false);
+            self.solver.element_pressures(&self.particles, &self.elements, &element_pairs)
+        })
+    }
+
+    /// Force and moment about `reference` of the fluid on every wall, from the element
+    /// pressures (3.74).
+    pub fn wall_loads(&mut self, reference: &Vector) -> Vec<WallLoad> {
+        let pressures = self.element_pressures();
+        self.walls
+            .iter()
+            .map(|w| {
+                let mut force = Vector::zeros();
+                let mut torque = AngularVector::default();
+                for k in w.elements.clone() {
+                    let f = self.elements.normal[k] * (-self.elements.size[k] * pressures[k]);
+                    force += f;
+                    torque += moment(&(self.elements.position[k] - reference), &f);
+                }
+                WallLoad { force, moment: torque }
+            })
+            .collect()
+    }
+
+    /// The right-hand side of the current state (for tests of conservation and of loads).
+    pub fn current_derivatives(&mut self) -> Derivatives {
+        let pool = self.pool.clone();
+        pool.install(|| {
+            self.rebuild_lists(false);
+            self.evaluate(None);
+        });
+        self.derivatives.clone()
+    }
+
+    /// Bytes of particle state and neighbour lists held per particle (state, two stage
+    /// copies, derivatives, primitives, gradients and the lists).
+    pub fn bytes_per_particle(&self) -> f64 {
+        let n = self.particles.len().max(1) as f64;
+        let v = std::mem::size_of::<Vector>() as f64;
+        let state = 2.0 * v + 3.0 * 8.0 + 1.0 + 4.0; // x, mu, ω, m, origin copy, transport, id
+        let derivs = 2.0 * v + 16.0;
+        let prims = 2.0 * v + 24.0;
+        let grads = v + (DIM * DIM * 8) as f64;
+        let lists = (self.pairs.bytes() + self.wall_pairs.bytes()) as f64 / n;
+        3.0 * state + v + derivs + prims + grads + lists
+    }
+}

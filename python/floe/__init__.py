@@ -1,0 +1,13 @@
+"""floe: SPH-ALE simulation of freely moving solids in free-surface water.
+
+Build a :class:`Scene` (particle spacing, walls, fluid fills, options), call
+:meth:`Scene.build` to get a :class:`Simulation`, run it with :meth:`Simulation.run` and read
+its state as numpy arrays. Units are SI; 2D scenes live in the x–z plane (gravity along the
+second axis), 3D scenes have z vertical.
+"""
+
+from floe._core import SimulationError, __version__
+from floe.scene import Scene
+from floe.simulation import Simulation
+
+__all__ = ["Scene", "Simulation", "SimulationError", "__version__"]

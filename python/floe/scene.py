@@ -1,0 +1,219 @@
+"""Scene building: spacing, options, walls and fluid fills, checked before they reach Rust."""
+
+from __future__ import annotations
+
+import numpy as np
+
+from floe import _core
+from floe._checks import choice, point, positive, rows
+from floe.simulation import Simulation
+
+KERNELS = {"wendland", "cubic_spline"}
+LIMITERS = {"minmod", "van_leer"}
+GRADIENTS = {"renormalised", "plain"}
+RIEMANN = {"linearised", "exact"}
+TRANSPORT = {"lagrangian", "eulerian"}
+
+
+class Scene:
+    """A 2D or 3D scene under construction.
+
+    Parameters
+    ----------
+    dim : 2 or 3
+    dx : particle spacing [m]; walls get boundary elements at the same spacing.
+    h_factor : smoothing length over spacing h/Δx (default 1.3).
+    kernel : ``"wendland"`` (default, thesis eq. 3.20) or ``"cubic_spline"`` (3.19).
+    c0 : speed of sound [m/s]; None gives 10·sqrt(2 g H) with H the deepest fill (eq. 3.30).
+    rho0, gamma : Tait equation of state (3.28); water: 1000 kg/m³, 7.
+    order : 2 (MUSCL, default) or 1.
+    limiter : ``"minmod"`` (default) or ``"van_leer"``.
+    gradient : ``"renormalised"`` (default, exact for linear fields) or ``"plain"``.
+    riemann : ``"linearised"`` (default) or ``"exact"``.
+    cfl : the CFL number K of the time step (default 0.5).
+    gravity : vector [m/s²]; default 9.81 m/s² downwards along the last axis.
+    threads : worker threads, 0 for one per core.
+    domain : (lower, upper) bounds outside which a particle stops the run; default: the walls'
+        bounding box grown by 4h (no bounds when there are no walls).
+    """
+
+    def __init__(
+        self,
+        dim: int,
+        dx: float,
+        *,
+        h_factor: float = 1.3,
+        kernel: str = "wendland",
+        c0: float | None = None,
+        rho0: float = 1000.0,
+        gamma: float = 7.0,
+        order: int = 2,
+        limiter: str = "minmod",
+        gradient: str = "renormalised",
+        riemann: str = "linearised",
+        cfl: float = 0.5,
+        gravity=None,
+        threads: int = 0,
+        domain=None,
+    ):
+        if dim not in (2, 3):
+            raise ValueError(f"dim must be 2 or 3, got {dim!r}")
+        self.dim = dim
+        self.dx = positive("dx", dx)
+        if order not in (1, 2):
+            raise ValueError(f"order must be 1 or 2, got {order!r}")
+        if not isinstance(threads, int) or threads < 0:
+            raise ValueError(f"threads must be a non-negative integer, got {threads!r}")
+        if gravity is None:
+            gravity = [0.0] * (dim - 1) + [-9.81]
+        if domain is not None:
+            lo, hi = point("domain lower", domain[0], dim), point("domain upper", domain[1], dim)
+            if not all(h > lo_ for lo_, h in zip(lo, hi)):
+                raise ValueError(f"domain upper {hi} must exceed lower {lo} on every axis")
+            domain = (lo, hi)
+        self.options = dict(
+            h_factor=positive("h_factor", h_factor),
+            kernel=choice("kernel", kernel, KERNELS),
+            c0=None if c0 is None else positive("c0", c0),
+            rho0=positive("rho0", rho0),
+            gamma=positive("gamma", gamma),
+            order=order,
+            limiter=choice("limiter", limiter, LIMITERS),
+            gradient=choice("gradient", gradient, GRADIENTS),
+            riemann=choice("riemann", riemann, RIEMANN),
+            cfl=positive("cfl", cfl),
+            gravity=point("gravity", gravity, dim),
+            threads=threads,
+            domain=domain,
+        )
+        cls = _core.Scene2D if dim == 2 else _core.Scene3D
+        self._core = cls(self.dx)
+        self._core.configure(**self.options)
+
+    # ----------------------------------------------------------------- walls
+    def add_box_walls(self, lower, upper, open_top: bool = False) -> int:
+        """Walls of a rectangular (2D) or box (3D) tank, normals inside; returns the wall index."""
+        return self._core.add_box_walls(
+            point("lower", lower, self.dim), point("upper", upper, self.dim), bool(open_top)
+        )
+
+    def add_wall_elements(self, positions, normals, sizes, name: str = "wall") -> int:
+        """A wall given directly as boundary elements: centres (k, dim), unit normals pointing
+        into the fluid (k, dim) and sizes (k,) (lengths in 2D, areas in 3D)."""
+        p = rows("positions", positions, self.dim)
+        n = rows("normals", normals, self.dim)
+        s = np.ascontiguousarray(sizes, dtype=float)
+        if s.shape != (p.shape[0],) or not np.all(s > 0):
+            raise ValueError(f"sizes must be {p.shape[0]} positive numbers, got shape {s.shape}")
+        return self._core.add_wall_elements(name, p, n, s)
+
+    def add_polyline_wall(self, points, closed: bool = False, flip: bool = False,
+                          name: str = "polyline") -> int:
+        """A 2D wall along a polyline. Fluid lies on the left of the direction of travel (so a
+        counter-clockwise closed polygon holds fluid inside); ``flip=True`` swaps the side."""
+        if self.dim != 2:
+            raise ValueError("add_polyline_wall is for 2D scenes; use add_mesh_wall in 3D")
+        pts = rows("points", points, 2, min_rows=2)
+        pos, nor, size = _core.polyline_elements(pts, bool(closed), self.dx)
+        return self.add_wall_elements(pos, -nor if flip else nor, size, name)
+
+    def add_mesh_wall(self, vertices, triangles=None, fluid: str = "inside",
+                      name: str = "mesh") -> int:
+        """A 3D wall on a triangle mesh, given as (vertices, triangles) arrays or as a pyvista
+        surface (triangulated here). ``fluid``: ``"inside"`` or ``"outside"`` a closed mesh
+        (orientation found from its signed volume), or ``"front"``/``"back"`` of the triangles'
+        own normals (b − a) × (c − a) for open meshes."""
+        if self.dim != 3:
+            raise ValueError("add_mesh_wall is for 3D scenes; use add_polyline_wall in 2D")
+        if triangles is None:
+            surf = vertices.triangulate()
+            v = np.asarray(surf.points, dtype=float)
+            triangles = np.asarray(surf.faces).reshape(-1, 4)[:, 1:]
+        else:
+            v = vertices
+        v = rows("vertices", v, 3, min_rows=3)
+        t = np.ascontiguousarray(triangles, dtype=np.int64)
+        if t.ndim != 2 or t.shape[1] != 3:
+            raise ValueError(f"triangles must have shape (m, 3), got {t.shape}")
+        choice("fluid", fluid, {"inside", "outside", "front", "back"})
+        pos, nor, size = _core.mesh_elements(v, t, self.dx)
+        if fluid in ("inside", "outside"):
+            volume = _core.mesh_signed_volume(v, t)
+            if volume == 0.0:
+                raise ValueError("fluid='inside'/'outside' needs a closed mesh (signed volume is 0)")
+            outward = volume > 0
+            flip = outward if fluid == "inside" else not outward
+        else:
+            flip = fluid == "back"
+        return self.add_wall_elements(pos, -nor if flip else nor, size, name)
+
+    # ----------------------------------------------------------------- fluid
+    def fill_box(self, lower, upper, transport: str = "lagrangian") -> int:
+        """Fills a box with a lattice of fluid at spacing dx, at rest in hydrostatic equilibrium
+        below its own top; returns the number of particles."""
+        return self._core.fill_box(
+            point("lower", lower, self.dim),
+            point("upper", upper, self.dim),
+            choice("transport", transport, TRANSPORT),
+        )
+
+    def fill_polygon(self, points, transport: str = "lagrangian") -> int:
+        """Fills a closed 2D polygon with a lattice of fluid (points at least dx/2 inside)."""
+        if self.dim != 2:
+            raise ValueError("fill_polygon is for 2D scenes; use fill_mesh in 3D")
+        poly = rows("points", points, 2, min_rows=3)
+        lo, hi = poly.min(axis=0), poly.max(axis=0)
+        xs = np.arange(lo[0] + 0.5 * self.dx, hi[0], self.dx)
+        zs = np.arange(lo[1] + 0.5 * self.dx, hi[1], self.dx)
+        grid = np.stack(np.meshgrid(xs, zs, indexing="ij"), axis=-1).reshape(-1, 2)
+        inside = _points_in_polygon(grid, poly) & (_distance_to_polygon(grid, poly) >= 0.5 * self.dx - 1e-12)
+        return self.add_fluid(grid[inside], transport)
+
+    def fill_mesh(self, surface, transport: str = "lagrangian") -> int:
+        """Fills a closed pyvista surface with a lattice of fluid at spacing dx."""
+        if self.dim != 3:
+            raise ValueError("fill_mesh is for 3D scenes; use fill_polygon in 2D")
+        import pyvista as pv
+
+        lo = np.array(surface.bounds[0::2])
+        hi = np.array(surface.bounds[1::2])
+        axes = [np.arange(lo[i] + 0.5 * self.dx, hi[i], self.dx) for i in range(3)]
+        grid = np.stack(np.meshgrid(*axes, indexing="ij"), axis=-1).reshape(-1, 3)
+        selected = pv.PolyData(grid).select_enclosed_points(surface, check_surface=True)
+        inside = np.asarray(selected.point_data["SelectedPoints"]).astype(bool)
+        return self.add_fluid(grid[inside], transport)
+
+    def add_fluid(self, points, transport: str = "lagrangian") -> int:
+        """Adds fluid particles of volume dx^dim at the given points (one fill, in hydrostatic
+        equilibrium below its highest particle + dx/2); returns how many."""
+        pts = rows("points", points, self.dim)
+        return self._core.add_fluid(pts, choice("transport", transport, TRANSPORT))
+
+    @property
+    def particle_count(self) -> int:
+        """Fluid particles added so far."""
+        return self._core.particle_count()
+
+    def build(self) -> Simulation:
+        """Checks the whole scene (ValueError naming the problem) and returns the simulation."""
+        return Simulation(self._core.build())
+
+
+def _points_in_polygon(pts: np.ndarray, poly: np.ndarray) -> np.ndarray:
+    """Even-odd rule, vectorised over points."""
+    x, y = pts[:, 0:1], pts[:, 1:2]
+    a, b = poly, np.roll(poly, -1, axis=0)
+    crosses = (a[:, 1] > y) != (b[:, 1] > y)
+    with np.errstate(divide="ignore", invalid="ignore"):
+        xint = a[:, 0] + (y - a[:, 1]) * (b[:, 0] - a[:, 0]) / (b[:, 1] - a[:, 1])
+    return (np.count_nonzero(crosses & (x < xint), axis=1) % 2) == 1
+
+
+def _distance_to_polygon(pts: np.ndarray, poly: np.ndarray) -> np.ndarray:
+    """Distance from every point to the polygon's boundary."""
+    a, b = poly, np.roll(poly, -1, axis=0)
+    ab = b - a
+    ap = pts[:, None, :] - a[None, :, :]
+    t = np.clip(np.sum(ap * ab, axis=2) / np.sum(ab * ab, axis=1), 0.0, 1.0)
+    closest = a[None, :, :] + t[:, :, None] * ab[None, :, :]
+    return np.min(np.linalg.norm(pts[:, None, :] - closest, axis=2), axis=1)

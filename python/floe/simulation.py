@@ -1,0 +1,97 @@
+"""A running simulation: stepping with outputs and callbacks, and the state as numpy arrays."""
+
+from __future__ import annotations
+
+import math
+
+import numpy as np
+
+from floe._checks import point, positive
+
+
+class Simulation:
+    """Wraps the compiled simulation. Arrays are copies of the current (last good) state, in the
+    solver's internal order; ``ids`` gives each particle's creation number."""
+
+    def __init__(self, core):
+        self._core = core
+        self.dim = core.dim
+
+    def run(self, until: float, output_interval: float | None = None, callback=None) -> None:
+        """Advances to time ``until`` [s]. With ``output_interval``, stops at every multiple of
+        it and calls ``callback(simulation)``. The GIL is released while stepping; Ctrl-C raises
+        KeyboardInterrupt and a failed step raises :class:`floe.SimulationError`, both leaving
+        the last good state readable."""
+        until = float(until)
+        if not math.isfinite(until):
+            raise ValueError(f"until must be a finite time, got {until!r}")
+        if until < self.time:
+            raise ValueError(f"until = {until} lies before the current time {self.time}")
+        if output_interval is None:
+            self._core.advance(until)
+            if callback is not None:
+                callback(self)
+            return
+        interval = positive("output_interval", output_interval)
+        k = math.floor(self.time / interval + 1e-9) + 1
+        while True:
+            target = min(k * interval, until)
+            self._core.advance(target)
+            if callback is not None:
+                callback(self)
+            if target >= until:
+                return
+            k += 1
+
+    def steps(self, n: int) -> None:
+        """Takes exactly ``n`` time steps."""
+        if not isinstance(n, int) or n < 0:
+            raise ValueError(f"n must be a non-negative integer, got {n!r}")
+        self._core.steps(n)
+
+    # --------------------------------------------------------------- state
+    time = property(lambda self: self._core.time, doc="Simulated time [s].")
+    step_count = property(lambda self: self._core.step_count, doc="Completed steps.")
+    last_dt = property(lambda self: self._core.last_dt, doc="Last time step [s].")
+    n_particles = property(lambda self: self._core.n_particles, doc="Number of fluid particles.")
+    threads = property(lambda self: self._core.threads, doc="Worker threads.")
+    c0 = property(lambda self: self._core.c0, doc="Speed of sound in use [m/s].")
+    h = property(lambda self: self._core.h, doc="Smoothing length [m].")
+    domain = property(lambda self: self._core.domain, doc="Domain bounds or None.")
+    positions = property(lambda self: self._core.positions, doc="(n, dim) positions [m].")
+    velocities = property(lambda self: self._core.velocities, doc="(n, dim) velocities [m/s].")
+    pressure = property(lambda self: self._core.pressure, doc="(n,) pressures [Pa].")
+    density = property(lambda self: self._core.density, doc="(n,) densities [kg/m³].")
+    mass = property(lambda self: self._core.mass, doc="(n,) masses [kg] (per m of span in 2D).")
+    weights = property(lambda self: self._core.volume, doc="(n,) particle weights ω (volumes).")
+    ids = property(lambda self: self._core.ids, doc="(n,) creation ids of the particles.")
+    element_positions = property(lambda self: self._core.element_positions)
+    element_normals = property(lambda self: self._core.element_normals)
+    element_sizes = property(lambda self: self._core.element_sizes)
+    element_walls = property(lambda self: self._core.element_walls)
+    wall_names = property(lambda self: self._core.wall_names)
+    rhs_evaluations = property(lambda self: self._core.rhs_evaluations)
+    pair_evaluations = property(lambda self: self._core.pair_evaluations)
+    bytes_per_particle = property(lambda self: self._core.bytes_per_particle)
+
+    def total_mass(self) -> float:
+        """Σ m."""
+        return self._core.total_mass()
+
+    def total_momentum(self) -> np.ndarray:
+        """Σ m u."""
+        return np.asarray(self._core.total_momentum())
+
+    def element_pressures(self) -> np.ndarray:
+        """Pressure on every wall element (thesis eq. 3.73) [Pa]."""
+        return self._core.element_pressures()
+
+    def wall_loads(self, reference=None):
+        """(forces, moments) of the fluid on every wall (3.74): forces (walls, dim); moments
+        about ``reference`` (default the origin), (walls, 1) in 2D, (walls, 3) in 3D."""
+        ref = [0.0] * self.dim if reference is None else point("reference", reference, self.dim)
+        return self._core.wall_loads(ref)
+
+    def derivatives(self):
+        """Right-hand side of the current state: (dx/dt, dω/dt, dm/dt, d(mu)/dt)."""
+        return self._core.derivatives()
