@@ -33,6 +33,10 @@ class Scene:
     cfl : the CFL number K of the time step (default 0.5).
     gravity : vector [m/s²]; default 9.81 m/s² downwards along the last axis.
     threads : worker threads, 0 for one per core.
+    wall_reconstruction : how far (fraction of the particle–element distance) a particle's state
+        is extrapolated for the wall Riemann problem at second order (default 0.5: half-way).
+    wall_contact : coefficient α of the contact pressure α·ρ0·c0²·max(0, 1 − d/0.2h)² that keeps
+        particles off walls in impacts (never acts in still water); 0 switches it off.
     domain : (lower, upper) bounds outside which a particle stops the run; default: the walls'
         bounding box grown by 4h (no bounds when there are no walls).
     """
@@ -55,6 +59,8 @@ class Scene:
         gravity=None,
         threads: int = 0,
         domain=None,
+        wall_reconstruction: float = 0.5,
+        wall_contact: float = 0.02,
     ):
         if dim not in (2, 3):
             raise ValueError(f"dim must be 2 or 3, got {dim!r}")
@@ -85,6 +91,8 @@ class Scene:
             gravity=point("gravity", gravity, dim),
             threads=threads,
             domain=domain,
+            wall_reconstruction=float(wall_reconstruction),
+            wall_contact=float(wall_contact),
         )
         cls = _core.Scene2D if dim == 2 else _core.Scene3D
         self._core = cls(self.dx)
@@ -183,11 +191,17 @@ class Scene:
         inside = np.asarray(selected.point_data["SelectedPoints"]).astype(bool)
         return self.add_fluid(grid[inside], transport)
 
-    def add_fluid(self, points, transport: str = "lagrangian") -> int:
+    def add_fluid(self, points, transport: str = "lagrangian", velocities=None) -> int:
         """Adds fluid particles of volume dx^dim at the given points (one fill, in hydrostatic
-        equilibrium below its highest particle + dx/2); returns how many."""
+        equilibrium below its highest particle + dx/2), at rest or with the given initial
+        velocities (n, dim); returns how many."""
         pts = rows("points", points, self.dim)
-        return self._core.add_fluid(pts, choice("transport", transport, TRANSPORT))
+        vel = None
+        if velocities is not None:
+            vel = rows("velocities", velocities, self.dim)
+            if vel.shape != pts.shape:
+                raise ValueError(f"velocities must have shape {pts.shape}, got {vel.shape}")
+        return self._core.add_fluid(pts, choice("transport", transport, TRANSPORT), vel)
 
     @property
     def particle_count(self) -> int:

@@ -43,6 +43,16 @@ class Simulation:
                 return
             k += 1
 
+    def relax(self, duration: float = 0.5, tau: float = 0.02) -> None:
+        """Relaxed start (METHOD-NOTES §11): runs ``duration`` seconds with velocities damped as
+        ``u ← u·exp(−Δt/tau)``, then sets the fluid at rest and the clock back. Use it once after
+        building a scene whose water should start still: the analytic hydrostatic fill is not
+        the scheme's discrete equilibrium next to walls and free surfaces."""
+        positive("tau", tau)
+        if duration < 0:
+            raise ValueError(f"duration must be >= 0, got {duration!r}")
+        self._core.relax(float(duration), float(tau))
+
     def steps(self, n: int) -> None:
         """Takes exactly ``n`` time steps."""
         if not isinstance(n, int) or n < 0:

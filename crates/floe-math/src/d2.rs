@@ -23,12 +23,7 @@ pub fn try_inverse(m: &Matrix, min_det: f64) -> Option<Matrix> {
         return None;
     }
     let inv = 1.0 / det;
-    Some(Matrix::new(
-        m[(1, 1)] * inv,
-        -m[(0, 1)] * inv,
-        -m[(1, 0)] * inv,
-        m[(0, 0)] * inv,
-    ))
+    Some(Matrix::new(m[(1, 1)] * inv, -m[(0, 1)] * inv, -m[(1, 0)] * inv, m[(0, 0)] * inv))
 }
 
 /// A vector from a slice of exactly [`DIM`] numbers.

@@ -56,7 +56,7 @@ macro_rules! dimension_bindings {
 
                 /// Sets every option at once (strings for the choices; `c0 = None` is automatic).
                 #[allow(clippy::too_many_arguments)]
-                #[pyo3(signature = (*, h_factor, kernel, c0, rho0, gamma, order, limiter, gradient, riemann, cfl, gravity, threads, domain))]
+                #[pyo3(signature = (*, h_factor, kernel, c0, rho0, gamma, order, limiter, gradient, riemann, cfl, gravity, threads, domain, wall_reconstruction = 0.5, wall_contact = 0.02))]
                 fn configure(
                     &mut self,
                     h_factor: f64,
@@ -72,6 +72,8 @@ macro_rules! dimension_bindings {
                     gravity: Vec<f64>,
                     threads: usize,
                     domain: Option<(Vec<f64>, Vec<f64>)>,
+                    wall_reconstruction: f64,
+                    wall_contact: f64,
                 ) -> PyResult<()> {
                     let gravity = vector("gravity", &gravity)?;
                     let domain = match domain {
@@ -109,6 +111,8 @@ macro_rules! dimension_bindings {
                         r => return Err(PyValueError::new_err(format!("riemann must be 'linearised' or 'exact', got {r:?}"))),
                     };
                     c.cfl = cfl;
+                    c.wall_reconstruction = wall_reconstruction;
+                    c.wall_contact = wall_contact;
                     b.c0 = c0;
                     b.gravity = gravity;
                     b.threads = threads;
@@ -154,11 +158,22 @@ macro_rules! dimension_bindings {
                     self.builder()?.fill_box(lo, hi, t).map_err(PyValueError::new_err)
                 }
 
-                /// Adds fluid particles at the given points (one fill); returns how many.
-                fn add_fluid(&mut self, points: PyReadonlyArray2<'_, f64>, transport_law: &str) -> PyResult<usize> {
+                /// Adds fluid particles at the given points (one fill), optionally with initial
+                /// velocities; returns how many.
+                #[pyo3(signature = (points, transport_law, velocities = None))]
+                fn add_fluid(
+                    &mut self,
+                    points: PyReadonlyArray2<'_, f64>,
+                    transport_law: &str,
+                    velocities: Option<PyReadonlyArray2<'_, f64>>,
+                ) -> PyResult<usize> {
                     let pts: Vec<Vector> = rows("points", &points, DIM)?.iter().map(|r| vector_from_slice(r)).collect();
+                    let vel: Option<Vec<Vector>> = match velocities {
+                        Some(v) => Some(rows("velocities", &v, DIM)?.iter().map(|r| vector_from_slice(r)).collect()),
+                        None => None,
+                    };
                     let t = transport(transport_law)?;
-                    self.builder()?.add_fluid(&pts, t).map_err(PyValueError::new_err)
+                    self.builder()?.add_moving_fluid(&pts, vel.as_deref(), t).map_err(PyValueError::new_err)
                 }
 
                 /// Number of fluid particles added so far.
@@ -345,6 +360,18 @@ macro_rules! dimension_bindings {
                         }
                         Ok(left == 0)
                     })
+                }
+                /// Relaxed start: `duration` seconds with velocities damped over `tau`, then at
+                /// rest with the clock back where it was (GIL released).
+                fn relax(&mut self, py: Python<'_>, duration: f64, tau: f64) -> PyResult<()> {
+                    if !(duration.is_finite() && duration >= 0.0) {
+                        return Err(PyValueError::new_err(format!("duration must be >= 0, got {duration}")));
+                    }
+                    if !(tau.is_finite() && tau > 0.0) {
+                        return Err(PyValueError::new_err(format!("tau must be > 0, got {tau}")));
+                    }
+                    let sim = &mut self.inner;
+                    py.detach(|| sim.relax(duration, tau)).map_err(|e| crate::SimulationError::new_err(e.to_string()))
                 }
                 /// Pressure on every element (3.73) for the current state.
                 fn element_pressures<'py>(&mut self, py: Python<'py>) -> Bound<'py, PyArray1<f64>> {

@@ -16,9 +16,7 @@ where
     F: FnMut(Duration) -> Result<bool, floe_step::StepError> + Send,
 {
     loop {
-        let done = py
-            .detach(|| work(SLICE))
-            .map_err(|e| SimulationError::new_err(e.to_string()))?;
+        let done = py.detach(|| work(SLICE)).map_err(|e| SimulationError::new_err(e.to_string()))?;
         py.check_signals()?;
         if done {
             return Ok(());

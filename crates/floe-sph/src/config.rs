@@ -81,6 +81,17 @@ pub struct FluidConfig {
     pub riemann: RiemannKind,
     /// CFL number K of the acoustic time-step condition (METHOD-NOTES §7).
     pub cfl: f64,
+    /// Fraction of the way from a particle to a wall element its state is reconstructed to
+    /// for the wall Riemann problem at second order. METHOD-NOTES §6 says 1 (to the element);
+    /// the default is ½, as §11's second prototype found: extrapolating the full way over up to
+    /// 2h in a run-up jet gave tension at the wall that drew particles through it (2D dam break,
+    /// H/20, K = 0.3 and 0.5: 1.5e-3 m ≈ 6% Δx outside with 1, none with ½ or 0).
+    pub wall_reconstruction: f64,
+    /// Coefficient α of the near-wall contact pressure `α ρ0 c0² max(0, 1 − d/(0.2h))²` added
+    /// to the wall star pressure when a particle comes within d < 0.2h of an element's plane
+    /// (METHOD-NOTES §11, second prototype, item 3). It never acts in still water (d ≥ Δx/2)
+    /// and stops near misses in impacts and splashes; 0 switches it off.
+    pub wall_contact: f64,
 }
 
 impl FluidConfig {
@@ -100,6 +111,8 @@ impl FluidConfig {
             gradient: GradientKind::Renormalised,
             riemann: RiemannKind::Linearised,
             cfl: 0.5,
+            wall_reconstruction: 0.5,
+            wall_contact: 0.02,
         }
     }
 
@@ -122,19 +135,19 @@ impl FluidConfig {
         positive("rho0", self.rho0)?;
         positive("cfl", self.cfl)?;
         if !(self.h_factor.is_finite() && self.h_factor >= 0.5 && self.h_factor <= 4.0) {
-            return Err(format!(
-                "h_factor must lie in [0.5, 4], got {}",
-                self.h_factor
-            ));
+            return Err(format!("h_factor must lie in [0.5, 4], got {}", self.h_factor));
         }
         if !(self.gamma.is_finite() && self.gamma >= 1.0) {
             return Err(format!("gamma must be >= 1, got {}", self.gamma));
         }
+        if !(0.0..=1.0).contains(&self.wall_reconstruction) {
+            return Err(format!("wall_reconstruction must lie in [0, 1], got {}", self.wall_reconstruction));
+        }
+        if !(self.wall_contact.is_finite() && self.wall_contact >= 0.0) {
+            return Err(format!("wall_contact must be >= 0, got {}", self.wall_contact));
+        }
         if self.cfl > 2.0 {
-            return Err(format!(
-                "cfl must be <= 2 (explicit scheme), got {}",
-                self.cfl
-            ));
+            return Err(format!("cfl must be <= 2 (explicit scheme), got {}", self.cfl));
         }
         Ok(())
     }

@@ -26,20 +26,13 @@ pub struct Guard {
 impl Guard {
     /// Starts timing `name`.
     pub fn new(name: &'static str) -> Self {
-        Self {
-            name,
-            start: std::time::Instant::now(),
-        }
+        Self { name, start: std::time::Instant::now() }
     }
 }
 
 #[cfg(feature = "profiling")]
 impl Drop for Guard {
     fn drop(&mut self) {
-        eprintln!(
-            "[profile] {}: {:.3} ms",
-            self.name,
-            self.start.elapsed().as_secs_f64() * 1e3
-        );
+        eprintln!("[profile] {}: {:.3} ms", self.name, self.start.elapsed().as_secs_f64() * 1e3);
     }
 }

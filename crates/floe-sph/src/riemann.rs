@@ -21,12 +21,8 @@ impl Side {
     /// The state of density `rho` and normal velocity `u`, with P and c from the EOS.
     #[inline]
     pub fn new(rho: f64, u: f64, eos: &Tait) -> Self {
-        Self {
-            rho,
-            u,
-            p: eos.pressure(rho),
-            c: eos.sound_speed(rho),
-        }
+        let (p, c) = eos.pressure_and_sound_speed(rho);
+        Self { rho, u, p, c }
     }
 }
 
@@ -51,11 +47,10 @@ pub fn linearised(l: &Side, r: &Side, eos: &Tait) -> Star {
     let inv = 1.0 / (zl + zr);
     let u = (zl * l.u + zr * r.u + l.p - r.p) * inv;
     let p = (zr * l.p + zl * r.p + zl * zr * (l.u - r.u)) * inv;
-    Star {
-        u,
-        p,
-        rho: eos.density(p),
-    }
+    // ρ(P*) from the nearer side's state: symmetric in L and R up to round-off and exact to
+    // fourth order in the jump, at the cost of two powi instead of a powf.
+    let near = if (p - l.p).abs() <= (p - r.p).abs() { l } else { r };
+    Star { u, p, rho: eos.density_near(p, near.rho, near.p, near.c) }
 }
 
 /// Velocity change across the wave on side `k` as a function of the star pressure `p`
@@ -74,13 +69,8 @@ fn wave_function(p: f64, side: &Side, eos: &Tait) -> (f64, f64) {
         let g = dp * drho / (rho * side.rho);
         let f = g.max(0.0).sqrt();
         // dρ/dp = 1/c², d/dp (dp·drho/(ρ ρ_k)) = drho/(ρ ρ_k) + dp/(c² ρ_k) (1/ρ − drho/ρ²).
-        let dg =
-            drho / (rho * side.rho) + dp / (c * c * side.rho) * (1.0 / rho - drho / (rho * rho));
-        let df = if f > 0.0 {
-            0.5 * dg / f
-        } else {
-            1.0 / (side.rho * side.c)
-        };
+        let dg = drho / (rho * side.rho) + dp / (c * c * side.rho) * (1.0 / rho - drho / (rho * rho));
+        let df = if f > 0.0 { 0.5 * dg / f } else { 1.0 / (side.rho * side.c) };
         (f, df)
     }
 }
@@ -105,11 +95,7 @@ pub fn exact(l: &Side, r: &Side, eos: &Tait) -> Star {
         let p = lo;
         let (fl, _) = wave_function(p, l, eos);
         let (fr, _) = wave_function(p, r, eos);
-        return Star {
-            u: 0.5 * (l.u + r.u) + 0.5 * (fr - fl),
-            p,
-            rho: eos.density(p),
-        };
+        return Star { u: 0.5 * (l.u + r.u) + 0.5 * (fr - fl), p, rho: eos.density(p) };
     }
     let mut p = linearised(l, r, eos).p.clamp(lo, hi);
     let tol = 1e-14 * eos.rho0 * eos.c0 * eos.c0;
@@ -132,11 +118,7 @@ pub fn exact(l: &Side, r: &Side, eos: &Tait) -> Star {
     }
     let (fl, _) = wave_function(p, l, eos);
     let (fr, _) = wave_function(p, r, eos);
-    Star {
-        u: 0.5 * (l.u + r.u) + 0.5 * (fr - fl),
-        p,
-        rho: eos.density(p),
-    }
+    Star { u: 0.5 * (l.u + r.u) + 0.5 * (fr - fl), p, rho: eos.density(p) }
 }
 
 impl RiemannKind {
@@ -165,12 +147,7 @@ mod tests {
             let s = Side::new(1003.0, 0.7, &e);
             let star = solver.solve(&s, &s, &e);
             assert!((star.u - s.u).abs() < 1e-12, "{solver:?} u {}", star.u);
-            assert!(
-                (star.p - s.p).abs() < 1e-9 * e.b,
-                "{solver:?} p {} vs {}",
-                star.p,
-                s.p
-            );
+            assert!((star.p - s.p).abs() < 1e-9 * e.b, "{solver:?} p {} vs {}", star.p, s.p);
             assert!((star.rho - s.rho).abs() < 1e-10 * s.rho);
         }
     }
@@ -197,13 +174,7 @@ mod tests {
         let e = eos();
         let base = Side::new(1000.0, 0.0, &e);
         // (density jump fraction, velocity jump in units of c0)
-        let table = [
-            (1e-2, 0.0),
-            (0.0, 1e-2),
-            (5e-3, -5e-3),
-            (-1e-2, 5e-3),
-            (1e-2, 1e-2),
-        ];
+        let table = [(1e-2, 0.0), (0.0, 1e-2), (5e-3, -5e-3), (-1e-2, 5e-3), (1e-2, 1e-2)];
         for (drho, du) in table {
             let mut errs = Vec::new();
             for k in 0..3 {
@@ -217,10 +188,7 @@ mod tests {
             }
             for w in errs.windows(2) {
                 let order = (w[0] / w[1]).log2();
-                assert!(
-                    order > 1.8,
-                    "jump ({drho},{du}): errors {errs:?}, order {order}"
-                );
+                assert!(order > 1.8, "jump ({drho},{du}): errors {errs:?}, order {order}");
             }
         }
     }

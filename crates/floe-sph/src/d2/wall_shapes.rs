@@ -34,12 +34,7 @@ pub fn polyline(points: &[Vector], closed: bool, spacing: f64) -> Elements {
 /// The walls of a rectangular tank `lower`–`upper` with normals pointing inside; with
 /// `open_top` the top side is left out.
 pub fn box_walls(lower: Vector, upper: Vector, spacing: f64, open_top: bool) -> Elements {
-    let corners = [
-        lower,
-        Vector::new(upper.x, lower.y),
-        upper,
-        Vector::new(lower.x, upper.y),
-    ];
+    let corners = [lower, Vector::new(upper.x, lower.y), upper, Vector::new(lower.x, upper.y)];
     let mut out = Elements::default();
     for i in 0..4 {
         if open_top && i == 2 {

@@ -34,10 +34,7 @@ pub fn triangle(a: Vector, b: Vector, c: Vector, spacing: f64) -> Elements {
 pub fn mesh(vertices: &[Vector], triangles: &[[usize; 3]], spacing: f64) -> Elements {
     let mut out = Elements::default();
     for t in triangles {
-        out.append(
-            triangle(vertices[t[0]], vertices[t[1]], vertices[t[2]], spacing),
-            0,
-        );
+        out.append(triangle(vertices[t[0]], vertices[t[1]], vertices[t[2]], spacing), 0);
     }
     out
 }
@@ -45,10 +42,7 @@ pub fn mesh(vertices: &[Vector], triangles: &[[usize; 3]], spacing: f64) -> Elem
 /// Signed volume enclosed by a triangle mesh (positive when its triangles are counter-clockwise
 /// seen from outside, i.e. their normals point out).
 pub fn signed_volume(vertices: &[Vector], triangles: &[[usize; 3]]) -> f64 {
-    triangles
-        .iter()
-        .map(|t| vertices[t[0]].dot(&vertices[t[1]].cross(&vertices[t[2]])) / 6.0)
-        .sum()
+    triangles.iter().map(|t| vertices[t[0]].dot(&vertices[t[1]].cross(&vertices[t[2]])) / 6.0).sum()
 }
 
 /// Elements on the parallelogram `corner + s·edge_u + t·edge_v` (s, t ∈ [0, 1]) on a grid of
@@ -72,11 +66,7 @@ pub fn rectangle(corner: Vector, edge_u: Vector, edge_v: Vector, spacing: f64) -
 /// The six (five with `open_top`) walls of a box tank `lower`–`upper`, normals inside.
 pub fn box_walls(lower: Vector, upper: Vector, spacing: f64, open_top: bool) -> Elements {
     let d = upper - lower;
-    let (ex, ey, ez) = (
-        Vector::new(d.x, 0.0, 0.0),
-        Vector::new(0.0, d.y, 0.0),
-        Vector::new(0.0, 0.0, d.z),
-    );
+    let (ex, ey, ez) = (Vector::new(d.x, 0.0, 0.0), Vector::new(0.0, d.y, 0.0), Vector::new(0.0, 0.0, d.z));
     // Each face: corner and two edges ordered so that u × v points inside.
     let faces = [
         (lower, ex, ey),   // bottom, normal +z
@@ -106,21 +96,13 @@ mod tests {
         assert!((e.total_size() - 2.0 * (2.0 + 0.5 + 1.0)).abs() < 1e-12);
         let centre = Vector::new(0.5, 1.0, 0.25);
         for k in 0..e.len() {
-            assert!(
-                e.normal[k].dot(&(centre - e.position[k])) > 0.0,
-                "element {k}"
-            );
+            assert!(e.normal[k].dot(&(centre - e.position[k])) > 0.0, "element {k}");
         }
     }
 
     #[test]
     fn triangle_subdivision_covers_the_area() {
-        let e = triangle(
-            Vector::zeros(),
-            Vector::new(1.0, 0.0, 0.0),
-            Vector::new(0.0, 1.0, 0.0),
-            0.1,
-        );
+        let e = triangle(Vector::zeros(), Vector::new(1.0, 0.0, 0.0), Vector::new(0.0, 1.0, 0.0), 0.1);
         assert_eq!(e.len(), 225); // longest edge √2 → n = 15
         assert!((e.total_size() - 0.5).abs() < 1e-12);
         let centroid = e.position.iter().fold(Vector::zeros(), |s, p| s + p) / e.len() as f64;

@@ -29,6 +29,12 @@ pub struct FluxContext<'a> {
     pub limiter: Limiter,
     /// Riemann solver.
     pub riemann: RiemannKind,
+    /// Fraction of the particle–element distance the wall state is reconstructed over.
+    pub wall_reconstruction: f64,
+    /// `α ρ0 c0²` of the near-wall contact pressure (0: none).
+    pub wall_contact_scale: f64,
+    /// Range 0.2h of the near-wall contact pressure.
+    pub wall_contact_range: f64,
 }
 
 /// What particle i receives from particle j: `dm_i/dt` and `d(mu)_i/dt` contributions
@@ -39,6 +45,8 @@ pub struct PairFlux {
     pub mass: f64,
     /// −ω_i ω_j 2 [ρ* u* ((u* − u0_ij)·∇_i W_ij) + P* ∇_i W_ij].
     pub momentum: Vector,
+    /// The kernel gradient ∇_i W_ij.
+    pub grad: Vector,
 }
 
 #[inline]
@@ -105,18 +113,18 @@ impl FluxContext<'_> {
         let u_star = e * star.u + tangential;
         let coef = 2.0 * self.particles.volume[i] * self.particles.volume[j];
         let flux_n = star.rho * (star.u - s) * e_grad;
-        Some(PairFlux { mass: -coef * flux_n, momentum: -(u_star * flux_n + grad * star.p) * coef })
+        Some(PairFlux { mass: -coef * flux_n, momentum: -(u_star * flux_n + grad * star.p) * coef, grad })
     }
 
-    /// State of particle a reconstructed to the point `target` (second order: along its
-    /// gradients; first order: unchanged).
+    /// State of particle a reconstructed towards the point `target` (second order: along its
+    /// gradients over the fraction `wall_reconstruction` of the way; first order: unchanged).
     #[inline]
     pub fn extrapolate(&self, a: usize, target: &Vector) -> (f64, Vector) {
         let p = self.prims;
         if self.order == Order::First {
             return (p.density[a], p.velocity[a]);
         }
-        let d = target - self.particles.position[a];
+        let d = (target - self.particles.position[a]) * self.wall_reconstruction;
         let g: &Matrix = &self.grads.velocity[a];
         (p.density[a] + self.grads.density[a].dot(&d), p.velocity[a] + g * d)
     }
@@ -124,7 +132,8 @@ impl FluxContext<'_> {
     /// Star pressure of the wall partial Riemann problem between particle a and element k
     /// (METHOD-NOTES §6): along `e = −n_k`, the right state is a's mirror image in the moving
     /// wall (normal speed `2 u_k·e − u_a·e`); linearised, `P* = P_a + Z_a (u_a − u_k)·e`.
-    /// a's state is reconstructed to p_k at second order.
+    /// a's state is reconstructed to p_k at second order. Within 0.2h of the element's plane a
+    /// contact pressure is added (see `FluidConfig::wall_contact`).
     #[inline]
     pub fn wall_star_pressure(&self, a: usize, k: usize, elements: &Elements) -> f64 {
         let (rho, u) = self.extrapolate(a, &elements.position[k]);
@@ -133,6 +142,13 @@ impl FluxContext<'_> {
         let wall_un = elements.velocity[k].dot(&e);
         let left = Side::new(rho, un, self.eos);
         let right = Side { u: 2.0 * wall_un - un, ..left };
-        self.riemann.solve(&left, &right, self.eos).p
+        let p = self.riemann.solve(&left, &right, self.eos).p;
+        let d = (self.particles.position[a] - elements.position[k]).dot(&elements.normal[k]);
+        if self.wall_contact_scale > 0.0 && d < self.wall_contact_range {
+            let t = 1.0 - d / self.wall_contact_range;
+            p + self.wall_contact_scale * t * t
+        } else {
+            p
+        }
     }
 }

@@ -82,6 +82,9 @@ impl FluidSolver {
             order: self.config.order,
             limiter: self.config.limiter,
             riemann: self.config.riemann,
+            wall_reconstruction: self.config.wall_reconstruction,
+            wall_contact_scale: self.config.wall_contact * self.config.rho0 * self.config.c0 * self.config.c0,
+            wall_contact_range: 0.2 * self.kernel.h,
         }
     }
 
@@ -131,8 +134,8 @@ impl FluidSolver {
                     if let Some(flux) = ctx.pair(i, j) {
                         mass += sign * flux.mass;
                         momentum += flux.momentum * sign;
-                        let grad_a = kernel.gradient(&(xa - particles.position[b]));
-                        div += particles.volume[b] * (prims.transport[b] - u0a).dot(&grad_a);
+                        // ∇_a W_ab is ∇_i W_ij when a = i and its opposite when a = j.
+                        div += sign * particles.volume[b] * (prims.transport[b] - u0a).dot(&flux.grad);
                     }
                 }
                 for &k in wall_pairs.of(a) {

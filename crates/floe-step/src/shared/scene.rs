@@ -29,6 +29,7 @@ pub struct SceneBuilder {
     fills: Vec<(Range<usize>, f64)>,
     elements: Elements,
     walls: Vec<WallInfo>,
+    initial_velocity: Vec<Vector>,
 }
 
 impl SceneBuilder {
@@ -46,6 +47,7 @@ impl SceneBuilder {
             fills: Vec::new(),
             elements: Elements::default(),
             walls: Vec::new(),
+            initial_velocity: Vec::new(),
         }
     }
 
@@ -83,6 +85,24 @@ impl SceneBuilder {
 
     /// Adds fluid particles of volume Δx^d at `points` as one fill; returns how many.
     pub fn add_fluid(&mut self, points: &[Vector], transport: Transport) -> Result<usize, String> {
+        self.add_moving_fluid(points, None, transport)
+    }
+
+    /// Adds fluid particles at `points` with initial `velocities` (None: at rest) as one fill.
+    pub fn add_moving_fluid(
+        &mut self,
+        points: &[Vector],
+        velocities: Option<&[Vector]>,
+        transport: Transport,
+    ) -> Result<usize, String> {
+        if let Some(v) = velocities {
+            if v.len() != points.len() {
+                return Err(format!("velocities must have {} rows like the points, got {}", points.len(), v.len()));
+            }
+            if let Some(k) = v.iter().position(|u| !(0..DIM).all(|i| u[i].is_finite())) {
+                return Err(format!("velocity {k} is not finite: {:?}", v[k].as_slice()));
+            }
+        }
         if points.is_empty() {
             return Err("a fluid fill needs at least one particle".into());
         }
@@ -93,8 +113,9 @@ impl SceneBuilder {
         }
         let volume = self.config.dx.powi(DIM as i32);
         let start = self.particles.len();
-        for p in points {
+        for (k, p) in points.iter().enumerate() {
             self.particles.push(*p, volume, 1.0, transport);
+            self.initial_velocity.push(velocities.map_or(Vector::zeros(), |v| v[k]));
         }
         let up = self.up();
         let surface = points.iter().map(|p| p.dot(&up)).fold(f64::NEG_INFINITY, f64::max) + 0.5 * self.config.dx;
@@ -180,6 +201,7 @@ impl SceneBuilder {
                 let depth = (surface - self.particles.position[a].dot(&up)).max(0.0);
                 let rho = eos.density(hydrostatic_pressure(depth, g, &eos));
                 self.particles.mass[a] = rho * self.particles.volume[a];
+                self.particles.momentum[a] = self.initial_velocity[a] * self.particles.mass[a];
             }
         }
         Simulation::new(self.config, self.gravity, domain, self.threads, self.particles, self.elements, self.walls)

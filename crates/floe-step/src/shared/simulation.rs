@@ -62,6 +62,8 @@ pub struct Simulation {
     pairs: NeighbourList,
     wall_pairs: NeighbourList,
     list_origin: Vec<Vector>,
+    /// Neighbour-list rebuilds at step starts so far.
+    pub rebuilds: u64,
     /// Right-hand-side evaluations so far (three per step).
     pub rhs_evaluations: u64,
     /// Pair interactions visited so far, counted from both particles of a pair.
@@ -105,6 +107,7 @@ impl Simulation {
             pairs: NeighbourList::default(),
             wall_pairs: NeighbourList::default(),
             list_origin: Vec::new(),
+            rebuilds: 0,
             rhs_evaluations: 0,
             pair_evaluations: 0,
         };
@@ -190,7 +193,11 @@ impl Simulation {
     }
 
     fn step_inner(&mut self, max_dt: f64) -> Result<f64, StepError> {
-        self.rebuild_lists(self.step % 16 == 0);
+        if self.list_origin.len() != self.particles.len() || !self.lists_still_valid(&self.particles) {
+            self.rebuilds += 1;
+            // Reordering along the grid every few rebuilds keeps neighbours close in memory.
+            self.rebuild_lists(self.rebuilds % 8 == 1);
+        }
         for s in &mut self.stage {
             s.clone_from(&self.particles);
         }
@@ -303,6 +310,23 @@ impl Simulation {
             }
         }
         Ok(true)
+    }
+
+    /// Relaxed start (METHOD-NOTES §11, item 5): runs the scheme for `duration` seconds with
+    /// every velocity damped after each step (`u ← u e^(−Δt/τ)`), then sets all velocities to
+    /// zero and the clock back to 0. The particles settle into the discrete equilibrium of the
+    /// scheme near walls and free surfaces, which the analytic hydrostatic fill is not
+    /// (the wall and lattice kernel sums differ from their continuous values by a few %).
+    pub fn relax(&mut self, duration: f64, tau: f64) -> Result<(), StepError> {
+        let start_time = self.time;
+        while self.time < start_time + duration {
+            let dt = self.step(start_time + duration - self.time)?;
+            let damping = (-dt / tau).exp();
+            self.particles.momentum.par_iter_mut().for_each(|p| *p *= damping);
+        }
+        self.particles.momentum.par_iter_mut().for_each(|p| *p = Vector::zeros());
+        self.time = start_time;
+        Ok(())
     }
 
     /// Pressure on every wall element (3.73) for the current state.

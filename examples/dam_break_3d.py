@@ -1,0 +1,157 @@
+"""3D dam break: the surge front of a collapsing water column in a closed box tank.
+
+The 3D version of ``dam_break_2d.py``: a water column of height H, length 2H (along x) and
+width W (the whole tank width, default W = H) stands against the wall x = 0 of a closed tank
+5.366 H long, W wide and 3 H high, and is released at t = 0. Because the column spans the tank
+width the flow is nearly two-dimensional, and the front (the largest x of the particles within
+2 Δx of the floor) should follow the 2D one, slowed a little by the side walls' boundary
+treatment at this coarse default resolution (10 particles over H, so that it runs in about a
+minute on two cores).
+
+Outputs in ``--out`` (default ``results/``):
+
+* ``dam_break_3d_front.csv``: columns ``t, t_star, front, front_over_H``;
+* ``dam_break_3d_final.png``: the particles of a slab two spacings thick around the mid-plane
+  y = W/2, seen along y (an x–z section), coloured by pressure.
+
+Comparison, qualitatively (nothing is fitted or hard-coded): Ritter's shallow-water solution
+``x/H = 2 + 2 t*`` is an upper bound that moves at full speed from the start; the experiments
+of Martin & Moyce (1952) show a front that accelerates from rest over t* ≈ 1 and then
+advances almost linearly, more slowly than 2 sqrt(gH). At ten particles over H expect a
+visibly slower, more diffuse front than at finer resolution; raise ``--resolution`` to see it
+converge towards the 2D result.
+
+    python examples/dam_break_3d.py                       # H = 0.5 m, 10 particles over H
+    python examples/dam_break_3d.py --resolution 16 --until 3 --out out/
+
+The plotting and front helpers come from ``dam_break_2d.py`` in the same folder.
+"""
+
+from __future__ import annotations
+
+import argparse
+import math
+import os
+import sys
+import time
+
+import floe
+import numpy as np
+from dam_break_2d import (
+    TANK_HEIGHT,
+    TANK_LENGTH,
+    G,
+    front_position,
+    front_speed,
+    print_summary,
+    save_picture,
+    write_csv,
+)
+
+
+def run(out_dir: str = "results", resolution: int = 10, order: int = 2, cfl: float = 0.5,
+        until: float = 6.0, quiet: bool = False, *, height: float = 0.5,
+        width: float | None = None, dx: float | None = None, threads: int = 0,
+        samples: int = 60) -> dict:
+    """Runs the 3D dam break and writes the front CSV and the final picture into ``out_dir``.
+
+    Parameters are those of ``dam_break_2d.run`` plus ``width``, the tank (and column) width W
+    [m] (default H). Returns the same summary dict.
+    """
+    if resolution < 2 and dx is None:
+        raise ValueError(f"resolution must be at least 2 particles over H, got {resolution}")
+    spacing = float(dx) if dx is not None else height / resolution
+    w = float(width) if width is not None else height
+    os.makedirs(out_dir, exist_ok=True)
+    time_scale = math.sqrt(height / G)
+    length, top = TANK_LENGTH * height, TANK_HEIGHT * height
+
+    scene = floe.Scene(3, spacing, order=order, cfl=cfl, threads=threads)
+    scene.add_box_walls([0.0, 0.0, 0.0], [length, w, top])
+    scene.fill_box([0.0, 0.0, 0.0], [2.0 * height, w, height])
+    sim = scene.build()
+
+    rows: list[tuple[float, float, float, float]] = []
+
+    def record(s: floe.Simulation) -> None:
+        front = front_position(s.positions, spacing)
+        rows.append((s.time, s.time / time_scale, front, front / height))
+        if not quiet and len(rows) % max(1, samples // 10) == 0:
+            print(f"  t* = {s.time / time_scale:5.2f}  front/H = {front / height:6.3f}  "
+                  f"steps = {s.step_count}", flush=True)
+
+    if not quiet:
+        print(f"3D dam break: H = {height} m, W = {w} m, dx = {spacing:.4g} m, "
+              f"{sim.n_particles} particles, order {order}, c0 = {sim.c0:.2f} m/s, "
+              f"{sim.threads} threads", flush=True)
+    record(sim)
+    error = None
+    start = time.perf_counter()
+    try:
+        sim.run(until * time_scale, output_interval=until * time_scale / samples, callback=record)
+    except floe.SimulationError as e:
+        error = str(e)
+    wall = time.perf_counter() - start
+
+    csv_path = os.path.join(out_dir, "dam_break_3d_front.csv")
+    png_path = os.path.join(out_dir, "dam_break_3d_final.png")
+    write_csv(csv_path, rows)
+    pos, pressure = sim.positions, sim.pressure
+    slab = np.abs(pos[:, 1] - 0.5 * w) < spacing
+    if not slab.any():
+        slab = np.ones(len(pos), dtype=bool)
+    save_picture(png_path, pos[slab, 0], pos[slab, 2], pressure[slab], (length, top),
+                 f"3D dam break, slab |y − W/2| < Δx, t* = {sim.time / time_scale:.2f}, "
+                 f"order {order}, H/dx = {height / spacing:.0f}", spacing)
+
+    hist = np.array(rows)
+    summary = {
+        "dim": 3,
+        "H": height,
+        "W": w,
+        "dx": spacing,
+        "particles": sim.n_particles,
+        "order": order,
+        "cfl": cfl,
+        "threads": sim.threads,
+        "t_end": sim.time,
+        "t_star_end": sim.time / time_scale,
+        "steps": sim.step_count,
+        "wall_s": wall,
+        "particle_updates_per_s": sim.n_particles * sim.step_count / wall if wall > 0 else None,
+        "final_front_over_H": float(hist[-1, 3]),
+        **front_speed(hist[:, 1], hist[:, 3], TANK_LENGTH - 0.5 * spacing / height),
+        "csv": csv_path,
+        "png": png_path,
+        "error": error,
+    }
+    if not quiet:
+        print_summary(summary)
+    return summary
+
+
+def main(argv: list[str] | None = None) -> int:
+    """Command-line entry point."""
+    p = argparse.ArgumentParser(description=__doc__.splitlines()[0])
+    p.add_argument("--out", default="results", help="output folder (default results/)")
+    p.add_argument("--height", type=float, default=0.5, help="column height H [m] (default 0.5)")
+    p.add_argument("--width", type=float, default=None, help="tank width W [m] (default H)")
+    p.add_argument("--resolution", type=int, default=10, help="particles over H (default 10)")
+    p.add_argument("--dx", type=float, default=None, help="particle spacing [m] (overrides "
+                   "--resolution)")
+    p.add_argument("--order", type=int, choices=(1, 2), default=2, help="spatial order")
+    p.add_argument("--cfl", type=float, default=0.5, help="CFL number (default 0.5)")
+    p.add_argument("--until", type=float, default=6.0,
+                   help="end time t·sqrt(g/H) (default 6)")
+    p.add_argument("--threads", type=int, default=0, help="worker threads (0: one per core)")
+    p.add_argument("--quiet", action="store_true", help="no progress output")
+    args = p.parse_args(argv)
+    summary = run(args.out, args.resolution, args.order, args.cfl, args.until, args.quiet,
+                  height=args.height, width=args.width, dx=args.dx, threads=args.threads)
+    if args.quiet:
+        print_summary(summary)
+    return 1 if summary["error"] else 0
+
+
+if __name__ == "__main__":
+    sys.exit(main())
