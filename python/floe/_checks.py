@@ -17,6 +17,39 @@ def positive(name: str, value) -> float:
     return v
 
 
+def real(name: str, value, low: float = -np.inf, high: float = np.inf) -> float:
+    """A finite float in [low, high], or ValueError naming `name`."""
+    is_real = isinstance(value, numbers.Real) and not isinstance(value, bool)
+    v = float(value) if is_real else np.nan
+    if not np.isfinite(v):
+        raise ValueError(f"{name} must be a finite number, got {value!r}")
+    if not low <= v <= high:
+        if high == np.inf:
+            need = f"be >= {low:g}"
+        elif low == -np.inf:
+            need = f"be <= {high:g}"
+        else:
+            need = f"lie in [{low:g}, {high:g}]"
+        raise ValueError(f"{name} must {need}, got {value!r}")
+    return v
+
+
+def count(name: str, value) -> int:
+    """A non-negative integer (Python or numpy, not bool), or ValueError naming `name`."""
+    if isinstance(value, bool) or not isinstance(value, numbers.Integral) or value < 0:
+        raise ValueError(f"{name} must be a non-negative integer, got {value!r}")
+    return int(value)
+
+
+def _floats(name: str, value, requirement: str) -> np.ndarray:
+    """`value` as a C-contiguous float array; ValueError "`name` `requirement`" when it is not
+    numeric or ragged."""
+    try:
+        return np.ascontiguousarray(value, dtype=float)
+    except (TypeError, ValueError):
+        raise ValueError(f"{name} {requirement}, got {value!r}") from None
+
+
 def choice(name: str, value, allowed) -> str:
     """One of `allowed`, or ValueError listing them."""
     if value not in allowed:
@@ -26,7 +59,7 @@ def choice(name: str, value, allowed) -> str:
 
 def point(name: str, value, dim: int) -> list[float]:
     """A point of `dim` finite coordinates."""
-    arr = np.asarray(value, dtype=float)
+    arr = _floats(name, value, f"must be {dim} finite numbers")
     if arr.shape != (dim,) or not np.all(np.isfinite(arr)):
         raise ValueError(f"{name} must be {dim} finite numbers, got {value!r}")
     return [float(x) for x in arr]
@@ -34,7 +67,7 @@ def point(name: str, value, dim: int) -> list[float]:
 
 def rows(name: str, value, dim: int, min_rows: int = 1) -> np.ndarray:
     """A C-contiguous float array of shape (n, dim), n >= min_rows, all finite."""
-    arr = np.ascontiguousarray(value, dtype=float)
+    arr = _floats(name, value, f"must have shape (n, {dim})")
     if arr.ndim != 2 or arr.shape[1] != dim or arr.shape[0] < min_rows:
         raise ValueError(
             f"{name} must have shape (n, {dim}) with n >= {min_rows}, got shape {arr.shape}"

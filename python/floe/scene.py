@@ -2,10 +2,12 @@
 
 from __future__ import annotations
 
+import numbers
+
 import numpy as np
 
 from floe import _core
-from floe._checks import choice, point, positive, rows
+from floe._checks import _floats, choice, count, point, positive, real, rows
 from floe.simulation import Simulation
 
 KERNELS = {"wendland", "cubic_spline"}
@@ -13,6 +15,7 @@ LIMITERS = {"minmod", "van_leer"}
 GRADIENTS = {"renormalised", "plain"}
 RIEMANN = {"linearised", "exact"}
 TRANSPORT = {"lagrangian", "eulerian"}
+WALLS = {"consistent", "conservative"}
 
 
 class Scene:
@@ -35,6 +38,10 @@ class Scene:
     threads : worker threads, 0 for one per core.
     wall_reconstruction : how far (fraction of the particle–element distance) a particle's state
         is extrapolated for the wall Riemann problem at second order (default 0.5: half-way).
+    walls : ``"consistent"`` (default: semi-analytical walls with the kernel fraction γ, after
+        Ferrand et al. 2013, so still water stays still) or ``"conservative"`` (METHOD-NOTES §5–6
+        as written: exactly conservative, but water next to walls never comes to rest).
+    gamma_floor : smallest γ the consistent walls divide by (default 0.6).
     wall_contact : coefficient α of the contact pressure α·ρ0·c0²·max(0, 1 − d/0.2h)² that keeps
         particles off walls in impacts (never acts in still water); 0 switches it off.
     domain : (lower, upper) bounds outside which a particle stops the run; default: the walls'
@@ -61,19 +68,25 @@ class Scene:
         domain=None,
         wall_reconstruction: float = 0.5,
         wall_contact: float = 0.02,
+        walls: str = "consistent",
+        gamma_floor: float = 0.6,
     ):
-        if dim not in (2, 3):
+        if isinstance(dim, bool) or dim not in (2, 3):
             raise ValueError(f"dim must be 2 or 3, got {dim!r}")
+        dim = int(dim)
         self.dim = dim
         self.dx = positive("dx", dx)
-        if order not in (1, 2):
+        if isinstance(order, bool) or not isinstance(order, numbers.Integral) or order not in (1, 2):
             raise ValueError(f"order must be 1 or 2, got {order!r}")
-        if not isinstance(threads, int) or threads < 0:
-            raise ValueError(f"threads must be a non-negative integer, got {threads!r}")
+        threads = count("threads", threads)
         if gravity is None:
             gravity = [0.0] * (dim - 1) + [-9.81]
         if domain is not None:
-            lo, hi = point("domain lower", domain[0], dim), point("domain upper", domain[1], dim)
+            try:
+                lower, upper = domain
+            except (TypeError, ValueError):
+                raise ValueError(f"domain must be a (lower, upper) pair, got {domain!r}") from None
+            lo, hi = point("domain lower", lower, dim), point("domain upper", upper, dim)
             if not all(h > lo_ for lo_, h in zip(lo, hi)):
                 raise ValueError(f"domain upper {hi} must exceed lower {lo} on every axis")
             domain = (lo, hi)
@@ -83,7 +96,7 @@ class Scene:
             c0=None if c0 is None else positive("c0", c0),
             rho0=positive("rho0", rho0),
             gamma=positive("gamma", gamma),
-            order=order,
+            order=int(order),
             limiter=choice("limiter", limiter, LIMITERS),
             gradient=choice("gradient", gradient, GRADIENTS),
             riemann=choice("riemann", riemann, RIEMANN),
@@ -91,8 +104,10 @@ class Scene:
             gravity=point("gravity", gravity, dim),
             threads=threads,
             domain=domain,
-            wall_reconstruction=float(wall_reconstruction),
-            wall_contact=float(wall_contact),
+            wall_reconstruction=real("wall_reconstruction", wall_reconstruction, 0.0, 1.0),
+            wall_contact=real("wall_contact", wall_contact, 0.0),
+            walls=choice("walls", walls, WALLS),
+            gamma_floor=real("gamma_floor", gamma_floor, 1e-3, 1.0),
         )
         cls = _core.Scene2D if dim == 2 else _core.Scene3D
         self._core = cls(self.dx)
@@ -110,9 +125,14 @@ class Scene:
         into the fluid (k, dim) and sizes (k,) (lengths in 2D, areas in 3D)."""
         p = rows("positions", positions, self.dim)
         n = rows("normals", normals, self.dim)
-        s = np.ascontiguousarray(sizes, dtype=float)
-        if s.shape != (p.shape[0],) or not np.all(s > 0):
-            raise ValueError(f"sizes must be {p.shape[0]} positive numbers, got shape {s.shape}")
+        s = _floats("sizes", sizes, f"must be {p.shape[0]} positive finite numbers")
+        if s.shape != (p.shape[0],):
+            raise ValueError(f"sizes must be {p.shape[0]} positive finite numbers, got shape {s.shape}")
+        bad = np.flatnonzero(~(np.isfinite(s) & (s > 0)))
+        if bad.size:
+            raise ValueError(
+                f"sizes must be {p.shape[0]} positive finite numbers, got {s[bad[0]]} at {bad[0]}"
+            )
         return self._core.add_wall_elements(name, p, n, s)
 
     def add_polyline_wall(self, points, closed: bool = False, flip: bool = False,

@@ -6,7 +6,7 @@ import math
 
 import numpy as np
 
-from floe._checks import point, positive
+from floe._checks import count, point, positive, real
 
 
 class Simulation:
@@ -22,9 +22,7 @@ class Simulation:
         it and calls ``callback(simulation)``. The GIL is released while stepping; Ctrl-C raises
         KeyboardInterrupt and a failed step raises :class:`floe.SimulationError`, both leaving
         the last good state readable."""
-        until = float(until)
-        if not math.isfinite(until):
-            raise ValueError(f"until must be a finite time, got {until!r}")
+        until = real("until", until)
         if until < self.time:
             raise ValueError(f"until = {until} lies before the current time {self.time}")
         if output_interval is None:
@@ -48,16 +46,13 @@ class Simulation:
         ``u ← u·exp(−Δt/tau)``, then sets the fluid at rest and the clock back. Use it once after
         building a scene whose water should start still: the analytic hydrostatic fill is not
         the scheme's discrete equilibrium next to walls and free surfaces."""
-        positive("tau", tau)
-        if duration < 0:
-            raise ValueError(f"duration must be >= 0, got {duration!r}")
-        self._core.relax(float(duration), float(tau))
+        tau = positive("tau", tau)
+        duration = real("duration", duration, 0.0)
+        self._core.relax(duration, tau)
 
     def steps(self, n: int) -> None:
         """Takes exactly ``n`` time steps."""
-        if not isinstance(n, int) or n < 0:
-            raise ValueError(f"n must be a non-negative integer, got {n!r}")
-        self._core.steps(n)
+        self._core.steps(count("n", n))
 
     # --------------------------------------------------------------- state
     time = property(lambda self: self._core.time, doc="Simulated time [s].")

@@ -8,7 +8,7 @@ macro_rules! dimension_bindings {
             use crate::run::run_detached;
             use floe_math::$d::{vector_from_slice, Vector, DIM};
             use floe_sph::$d::elements::Elements;
-            use floe_sph::{GradientKind, KernelKind, Limiter, Order, RiemannKind, Transport};
+            use floe_sph::{GradientKind, KernelKind, Limiter, Order, RiemannKind, Transport, WallTreatment};
             use floe_step::$d::{SceneBuilder, Simulation};
             use numpy::{PyArray1, PyArray2, PyReadonlyArray1, PyReadonlyArray2};
             use pyo3::exceptions::PyValueError;
@@ -56,7 +56,7 @@ macro_rules! dimension_bindings {
 
                 /// Sets every option at once (strings for the choices; `c0 = None` is automatic).
                 #[allow(clippy::too_many_arguments)]
-                #[pyo3(signature = (*, h_factor, kernel, c0, rho0, gamma, order, limiter, gradient, riemann, cfl, gravity, threads, domain, wall_reconstruction = 0.5, wall_contact = 0.02))]
+                #[pyo3(signature = (*, h_factor, kernel, c0, rho0, gamma, order, limiter, gradient, riemann, cfl, gravity, threads, domain, wall_reconstruction = 0.5, wall_contact = 0.02, walls = "consistent", gamma_floor = 0.6))]
                 fn configure(
                     &mut self,
                     h_factor: f64,
@@ -74,6 +74,8 @@ macro_rules! dimension_bindings {
                     domain: Option<(Vec<f64>, Vec<f64>)>,
                     wall_reconstruction: f64,
                     wall_contact: f64,
+                    walls: &str,
+                    gamma_floor: f64,
                 ) -> PyResult<()> {
                     let gravity = vector("gravity", &gravity)?;
                     let domain = match domain {
@@ -113,6 +115,12 @@ macro_rules! dimension_bindings {
                     c.cfl = cfl;
                     c.wall_reconstruction = wall_reconstruction;
                     c.wall_contact = wall_contact;
+                    c.walls = match walls {
+                        "consistent" => WallTreatment::Consistent,
+                        "conservative" => WallTreatment::Conservative,
+                        w => return Err(PyValueError::new_err(format!("walls must be 'consistent' or 'conservative', got {w:?}"))),
+                    };
+                    c.gamma_floor = gamma_floor;
                     b.c0 = c0;
                     b.gravity = gravity;
                     b.threads = threads;

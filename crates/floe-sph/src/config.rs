@@ -46,6 +46,20 @@ pub enum RiemannKind {
     Exact,
 }
 
+/// How walls and body surfaces act on the fluid.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum WallTreatment {
+    /// Semi-analytical walls (Ferrand et al. 2013, METHOD-NOTES §11): each particle's fluid
+    /// fraction γ_a = 1 − Σ_k μ_ak and wall gradients G_ak are integrated over the elements;
+    /// momentum and volume right-hand sides are divided by max(γ_a, floor), with G_ak in place
+    /// of `s_k W_ak n_k`; the walls are charged with exactly minus the non-gravity force the
+    /// fluid receives near them (default).
+    Consistent,
+    /// The scheme of METHOD-NOTES §5–6 as written: exactly conservative pair and wall terms,
+    /// but a zeroth-order kernel mismatch next to walls that keeps still water moving.
+    Conservative,
+}
+
 /// Transport velocity `u0` of a particle group (thesis §3.9).
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
 pub enum Transport {
@@ -92,6 +106,11 @@ pub struct FluidConfig {
     /// (METHOD-NOTES §11, second prototype, item 3). It never acts in still water (d ≥ Δx/2)
     /// and stops near misses in impacts and splashes; 0 switches it off.
     pub wall_contact: f64,
+    /// Wall treatment.
+    pub walls: WallTreatment,
+    /// Smallest fluid fraction the consistent treatment divides by (METHOD-NOTES §11: 0.6;
+    /// without it dividing by γ doubles the wall stiffness and particles crossed at K = 1).
+    pub gamma_floor: f64,
 }
 
 impl FluidConfig {
@@ -113,6 +132,8 @@ impl FluidConfig {
             cfl: 0.5,
             wall_reconstruction: 0.5,
             wall_contact: 0.02,
+            walls: WallTreatment::Consistent,
+            gamma_floor: 0.6,
         }
     }
 
@@ -145,6 +166,9 @@ impl FluidConfig {
         }
         if !(self.wall_contact.is_finite() && self.wall_contact >= 0.0) {
             return Err(format!("wall_contact must be >= 0, got {}", self.wall_contact));
+        }
+        if !(self.gamma_floor > 0.0 && self.gamma_floor <= 1.0) {
+            return Err(format!("gamma_floor must lie in (0, 1], got {}", self.gamma_floor));
         }
         if self.cfl > 2.0 {
             return Err(format!("cfl must be <= 2 (explicit scheme), got {}", self.cfl));

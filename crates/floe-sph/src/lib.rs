@@ -16,7 +16,7 @@ pub mod eos;
 pub mod limiter;
 pub mod riemann;
 
-pub use config::{FluidConfig, GradientKind, KernelKind, Limiter, Order, RiemannKind, Transport};
+pub use config::{FluidConfig, GradientKind, KernelKind, Limiter, Order, RiemannKind, Transport, WallTreatment};
 pub use eos::Tait;
 
 /// Modules compiled once per dimension, from the same files.
@@ -38,6 +38,8 @@ macro_rules! dimension_modules {
         pub mod primitives;
         #[path = "../shared/rhs.rs"]
         pub mod rhs;
+        #[path = "../shared/wall_fraction.rs"]
+        pub mod wall_fraction;
     };
 }
 
@@ -45,6 +47,7 @@ macro_rules! dimension_modules {
 pub mod d2 {
     pub use floe_math::d2 as math;
     dimension_modules!();
+    pub mod element_quadrature;
     pub mod wall_shapes;
 }
 
@@ -52,5 +55,6 @@ pub mod d2 {
 pub mod d3 {
     pub use floe_math::d3 as math;
     dimension_modules!();
+    pub mod element_quadrature;
     pub mod wall_shapes;
 }

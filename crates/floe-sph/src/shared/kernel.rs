@@ -93,11 +93,41 @@ impl Kernel {
         }
     }
 
+    /// Kernel mass per unit solid angle beyond radius r:
+    /// `T(r) = ∫_r^{2h} W(s) s^(d−1) ds` (so `T(0)` times 2π in 2D, 4π in 3D, is 1). It is the
+    /// radial part of the kernel fraction cut off by a wall element (METHOD-NOTES §11).
+    #[inline]
+    pub fn radial_tail(&self, r: f64) -> f64 {
+        let q = (r * self.inv_h).max(0.0);
+        if q >= 2.0 {
+            return 0.0;
+        }
+        let c = Self::normalisation(self.kind);
+        let d = DIM as i32;
+        match self.kind {
+            // (2−q)^4 (1+2q) = 16 − 40q² + 40q³ − 15q⁴ + 2q⁵
+            KernelKind::Wendland => c * tail(&[16.0, 0.0, -40.0, 40.0, -15.0, 2.0], d, q, 2.0),
+            // (2−q)³ = 8 − 12q + 6q² − q³ everywhere, minus 4(1−q)³ = 4 − 12q + 12q² − 4q³ for q < 1
+            KernelKind::CubicSpline => {
+                let outer = tail(&[8.0, -12.0, 6.0, -1.0], d, q, 2.0);
+                let inner = if q < 1.0 { tail(&[4.0, -12.0, 12.0, -4.0], d, q, 1.0) } else { 0.0 };
+                c * (outer - inner)
+            }
+        }
+    }
+
     /// `∇_a W_ab` for `r_ab = x_a − x_b`.
     #[inline]
     pub fn gradient(&self, r_ab: &Vector) -> Vector {
         r_ab * self.gradient_factor(r_ab.norm())
     }
+}
+
+/// `∫_q^end Σ_i c_i t^i · t^(d−1) dt` for the polynomial with coefficients `c`.
+fn tail(coefficients: &[f64], d: i32, q: f64, end: f64) -> f64 {
+    let antiderivative =
+        |t: f64| coefficients.iter().enumerate().map(|(i, c)| c * t.powi(i as i32 + d) / (i as i32 + d) as f64).sum::<f64>();
+    antiderivative(end) - antiderivative(q)
 }
 
 #[cfg(test)]
@@ -127,6 +157,23 @@ mod tests {
             }
             let integral = s * dr / 3.0 * sphere_measure();
             assert!((integral - 1.0).abs() < 1e-6, "{kind:?}: ∫W = {integral}");
+        }
+    }
+
+    /// The radial tail is the integral of W beyond r: T(0)·|S^(d−1)| = 1, and −dT/dr = W r^(d−1).
+    #[test]
+    fn radial_tail_integrates_the_kernel() {
+        for kind in [KernelKind::Wendland, KernelKind::CubicSpline] {
+            let k = Kernel::new(kind, 0.5);
+            assert!((k.radial_tail(0.0) * sphere_measure() - 1.0).abs() < 1e-12, "{kind:?}");
+            for i in 1..20 {
+                let r = 0.05 * i as f64;
+                let e = 1e-6;
+                let fd = -(k.radial_tail(r + e) - k.radial_tail(r - e)) / (2.0 * e);
+                let exact = k.value(r) * r.powi(DIM as i32 - 1);
+                assert!((fd - exact).abs() < 1e-6 * (1.0 + exact), "{kind:?} r={r}: {fd} vs {exact}");
+            }
+            assert_eq!(k.radial_tail(1.0), 0.0);
         }
     }
 

@@ -1,5 +1,6 @@
 //! The right-hand side of the SPH-ALE equations (thesis 3.70 in the sign convention of
-//! METHOD-NOTES §5), evaluated in parallel with one gather loop per particle.
+//! METHOD-NOTES §5), evaluated in parallel with one gather loop per particle, and the loads
+//! the fluid puts on every boundary element.
 
 use super::elements::Elements;
 use super::fluxes::FluxContext;
@@ -9,7 +10,8 @@ use super::math::Vector;
 use super::neighbours::NeighbourList;
 use super::particles::{Derivatives, Particles};
 use super::primitives::Primitives;
-use crate::config::{FluidConfig, Order};
+use super::wall_fraction::{cut_fraction, wall_gradient};
+use crate::config::{FluidConfig, Order, WallTreatment};
 use crate::eos::Tait;
 use rayon::prelude::*;
 
@@ -37,6 +39,12 @@ pub struct FluidSolver {
     pub prims: Primitives,
     /// Gradients of the last prepared state.
     pub grads: Gradients,
+    /// Fluid fraction γ_a of every particle's kernel support (1 with the conservative walls).
+    pub gamma: Vec<f64>,
+    /// Σ_b of the pair momentum fluxes of every particle in the last right-hand side.
+    pair_force: Vec<Vector>,
+    /// Σ_k |G_ak| of every particle in the last right-hand side.
+    wall_weight: Vec<f64>,
 }
 
 fn max_with_index(values: impl IndexedParallelIterator<Item = f64>) -> (f64, usize) {
@@ -51,12 +59,22 @@ impl FluidSolver {
     pub fn new(config: FluidConfig, gravity: Vector) -> Self {
         let kernel = Kernel::new(config.kernel, config.h());
         let eos = Tait::new(config.rho0, config.c0, config.gamma);
-        Self { config, kernel, eos, gravity, prims: Primitives::default(), grads: Gradients::default() }
+        Self {
+            config,
+            kernel,
+            eos,
+            gravity,
+            prims: Primitives::default(),
+            grads: Gradients::default(),
+            gamma: Vec::new(),
+            pair_force: Vec::new(),
+            wall_weight: Vec::new(),
+        }
     }
 
-    /// Primitive variables and (at second order) gradients of `particles`; must precede
-    /// [`FluidSolver::rhs`] and [`FluidSolver::element_pressures`] for the same state.
-    pub fn prepare(&mut self, particles: &Particles, pairs: &NeighbourList) {
+    /// Primitive variables, (at second order) gradients and (consistent walls) fluid fractions
+    /// of `particles`; must precede [`FluidSolver::rhs`] for the same state.
+    pub fn prepare(&mut self, particles: &Particles, pairs: &NeighbourList, elements: &Elements, wall_pairs: &NeighbourList) {
         profile_scope!("prepare");
         self.prims.compute(particles, &self.eos);
         if self.config.order == Order::Second {
@@ -69,6 +87,24 @@ impl FluidSolver {
                 &self.prims.velocity,
                 pairs,
             );
+        }
+        self.gamma.resize(particles.len(), 1.0);
+        if self.config.walls == WallTreatment::Consistent {
+            let kernel = &self.kernel;
+            self.gamma.par_iter_mut().enumerate().with_min_len(256).for_each(|(a, g)| {
+                let xa = particles.position[a];
+                let cut: f64 = wall_pairs
+                    .of(a)
+                    .iter()
+                    .map(|&k| {
+                        let k = k as usize;
+                        cut_fraction(kernel, &xa, &elements.position[k], &elements.normal[k], elements.size[k])
+                    })
+                    .sum();
+                *g = 1.0 - cut;
+            });
+        } else {
+            self.gamma.iter_mut().for_each(|g| *g = 1.0);
         }
     }
 
@@ -88,18 +124,36 @@ impl FluidSolver {
         }
     }
 
+    /// The geometric wall factor of particle a and element k: `G_ak` (consistent walls) or
+    /// `s_k W_ak n_k` (conservative walls, eq. 3.70).
+    #[inline]
+    fn wall_factor(&self, xa: &Vector, k: usize, elements: &Elements) -> Vector {
+        let (p, n, s) = (&elements.position[k], &elements.normal[k], elements.size[k]);
+        match self.config.walls {
+            WallTreatment::Consistent => wall_gradient(&self.kernel, xa, p, n, s),
+            WallTreatment::Conservative => n * (s * self.kernel.value((xa - p).norm())),
+        }
+    }
+
+    /// `1/γ̂_a` with `γ̂_a = max(γ_a, floor)` (1 for the conservative walls).
+    #[inline]
+    fn inverse_fraction(&self, a: usize) -> f64 {
+        1.0 / self.gamma[a].max(self.config.gamma_floor).min(1.0)
+    }
+
     /// Writes dx/dt, dω/dt, dm/dt and d(mu)/dt of every particle into `out`:
     ///
-    /// `dω_a/dt = ω_a [Σ_b ω_b (u0_b − u0_a)·∇_a W_ab − Σ_k s_k (u_k − u0_a)·n_k W_ak]`,
+    /// `dω_a/dt = ω_a/γ̂_a [Σ_b ω_b (u0_b − u0_a)·∇_a W_ab − Σ_k (u_k − u0_a)·G_ak]`,
     /// `dm_a/dt = −ω_a Σ_b ω_b 2 ρ* (u* − u0_ab)·∇_a W_ab`,
-    /// `d(mu)_a/dt = −ω_a Σ_b ω_b 2 [ρ* u* ((u* − u0_ab)·∇_a W_ab) + P* ∇_a W_ab]
-    ///               + ω_a Σ_k s_k 2 P*_ak W_ak n_k + m_a g`.
+    /// `d(mu)_a/dt = 1/γ̂_a [−ω_a Σ_b ω_b 2 (ρ* u* ((u* − u0_ab)·∇_a W_ab) + P* ∇_a W_ab)
+    ///               + ω_a Σ_k 2 P*_ak G_ak] + m_a g`,
     ///
+    /// with `G_ak = s_k W_ak n_k` and γ̂ = 1 for the conservative walls (eq. 3.70 exactly).
     /// Each pair flux is computed with the lower index as the left state, so the two particles
-    /// of a pair receive bit-for-bit opposite fluxes: mass and momentum are conserved to
-    /// round-off, and the result does not depend on the number of threads.
+    /// of a pair receive bit-for-bit opposite fluxes: away from walls mass and momentum are
+    /// conserved to round-off, and the result does not depend on the number of threads.
     pub fn rhs(
-        &self,
+        &mut self,
         particles: &Particles,
         elements: &Elements,
         pairs: &NeighbourList,
@@ -112,78 +166,116 @@ impl FluidSolver {
         out.volume.resize(n, 0.0);
         out.mass.resize(n, 0.0);
         out.momentum.resize(n, Vector::zeros());
-        let ctx = self.context(particles);
-        let kernel = &self.kernel;
+        let mut pair_force = std::mem::take(&mut self.pair_force);
+        let mut wall_weight = std::mem::take(&mut self.wall_weight);
+        pair_force.resize(n, Vector::zeros());
+        wall_weight.resize(n, 0.0);
+        {
+            let this = &*self;
+            let ctx = this.context(particles);
+            let prims = &this.prims;
+            let g = this.gravity;
+            out.position
+                .par_iter_mut()
+                .zip(out.volume.par_iter_mut())
+                .zip(out.mass.par_iter_mut().zip(out.momentum.par_iter_mut()))
+                .zip(pair_force.par_iter_mut().zip(wall_weight.par_iter_mut()))
+                .enumerate()
+                .with_min_len(128)
+                .for_each(|(a, (((dx, dvol), (dm, dmom)), (pf, ww)))| {
+                    let xa = particles.position[a];
+                    let u0a = prims.transport[a];
+                    let mut mass = 0.0;
+                    let mut momentum = Vector::zeros();
+                    let mut div = 0.0;
+                    for &b in pairs.of(a) {
+                        let b = b as usize;
+                        let (i, j, sign) = if a < b { (a, b, 1.0) } else { (b, a, -1.0) };
+                        if let Some(flux) = ctx.pair(i, j) {
+                            mass += sign * flux.mass;
+                            momentum += flux.momentum * sign;
+                            // ∇_a W_ab is ∇_i W_ij when a = i and its opposite when a = j.
+                            div += sign * particles.volume[b] * (prims.transport[b] - u0a).dot(&flux.grad);
+                        }
+                    }
+                    let mut wall_momentum = Vector::zeros();
+                    let mut weight = 0.0;
+                    for &k in wall_pairs.of(a) {
+                        let k = k as usize;
+                        let factor = this.wall_factor(&xa, k, elements);
+                        let size = factor.norm();
+                        if size == 0.0 {
+                            continue;
+                        }
+                        weight += size;
+                        let p_star = ctx.wall_star_pressure(a, k, elements);
+                        wall_momentum += factor * (2.0 * particles.volume[a] * p_star);
+                        div -= (elements.velocity[k] - u0a).dot(&factor);
+                    }
+                    let inv = this.inverse_fraction(a);
+                    *dx = u0a;
+                    *dvol = particles.volume[a] * div * inv;
+                    *dm = mass;
+                    *dmom = (momentum + wall_momentum) * inv + g * particles.mass[a];
+                    *pf = momentum;
+                    *ww = weight;
+                });
+        }
+        self.pair_force = pair_force;
+        self.wall_weight = wall_weight;
         let prims = &self.prims;
-        let g = self.gravity;
-        out.position
-            .par_iter_mut()
-            .zip(out.volume.par_iter_mut())
-            .zip(out.mass.par_iter_mut().zip(out.momentum.par_iter_mut()))
-            .enumerate()
-            .with_min_len(128)
-            .for_each(|(a, ((dx, dvol), (dm, dmom)))| {
-                let xa = particles.position[a];
-                let u0a = prims.transport[a];
-                let mut mass = 0.0;
-                let mut momentum = Vector::zeros();
-                let mut div = 0.0;
-                for &b in pairs.of(a) {
-                    let b = b as usize;
-                    let (i, j, sign) = if a < b { (a, b, 1.0) } else { (b, a, -1.0) };
-                    if let Some(flux) = ctx.pair(i, j) {
-                        mass += sign * flux.mass;
-                        momentum += flux.momentum * sign;
-                        // ∇_a W_ab is ∇_i W_ij when a = i and its opposite when a = j.
-                        div += sign * particles.volume[b] * (prims.transport[b] - u0a).dot(&flux.grad);
-                    }
-                }
-                for &k in wall_pairs.of(a) {
-                    let k = k as usize;
-                    let w = kernel.value((xa - elements.position[k]).norm());
-                    if w == 0.0 {
-                        continue;
-                    }
-                    let p_star = ctx.wall_star_pressure(a, k, elements);
-                    let s = elements.size[k];
-                    let nk = elements.normal[k];
-                    momentum += nk * (2.0 * particles.volume[a] * s * p_star * w);
-                    div -= s * (elements.velocity[k] - u0a).dot(&nk) * w;
-                }
-                *dx = u0a;
-                *dvol = particles.volume[a] * div;
-                *dm = mass;
-                *dmom = momentum + g * particles.mass[a];
-            });
         let max_signal_speed = max_with_index(
-            prims.sound_speed.par_iter().zip(prims.velocity.par_iter().zip(prims.transport.par_iter())).map(|(c, (u, u0))| c + (u - u0).norm()),
+            prims
+                .sound_speed
+                .par_iter()
+                .zip(prims.velocity.par_iter().zip(prims.transport.par_iter()))
+                .map(|(c, (u, u0))| c + (u - u0).norm()),
         );
         let max_acceleration =
             max_with_index(out.momentum.par_iter().zip(particles.mass.par_iter()).map(|(f, m)| f.norm() / m));
         RhsSummary { max_signal_speed, max_acceleration }
     }
 
-    /// Pressure on every element, `P_k = Σ_a ω_a 2 P*_ak W_ak` (3.73), with `element_pairs`
-    /// listing the particles within 2h of each element.
-    pub fn element_pressures(&self, particles: &Particles, elements: &Elements, element_pairs: &NeighbourList) -> Vec<f64> {
+    /// The momentum rate
+    /// `L_k` each element gives the fluid, from the last [`FluidSolver::rhs`] of this state, so
+    /// that `Σ_k L_k` equals the total non-gravity force on the fluid to round-off (the force
+    /// on the wall is `−L_k`). Particle a contributes `(2 ω_a P*_ak G_ak)/γ̂_a` and, with the
+    /// consistent walls, the part of its pair force that the division by γ̂_a adds,
+    /// `(1/γ̂_a − 1) Σ_b F_ab`, shared among its elements in proportion to |G_ak|.
+    /// `element_pairs` lists the particles within reach of each element.
+    pub fn element_loads(&self, particles: &Particles, elements: &Elements, element_pairs: &NeighbourList) -> Vec<Vector> {
         let ctx = self.context(particles);
         (0..elements.len())
             .into_par_iter()
             .map(|k| {
-                element_pairs
-                    .of(k)
-                    .iter()
-                    .map(|&a| {
-                        let a = a as usize;
-                        let w = self.kernel.value((particles.position[a] - elements.position[k]).norm());
-                        if w == 0.0 {
-                            0.0
-                        } else {
-                            2.0 * particles.volume[a] * ctx.wall_star_pressure(a, k, elements) * w
-                        }
-                    })
-                    .sum()
+                let mut load = Vector::zeros();
+                for &a in element_pairs.of(k) {
+                    let a = a as usize;
+                    let xa = particles.position[a];
+                    let factor = self.wall_factor(&xa, k, elements);
+                    let size = factor.norm();
+                    if size == 0.0 {
+                        continue;
+                    }
+                    let inv = self.inverse_fraction(a);
+                    let p_star = ctx.wall_star_pressure(a, k, elements);
+                    load += factor * (2.0 * particles.volume[a] * p_star * inv);
+                    if inv != 1.0 && self.wall_weight[a] > 0.0 {
+                        load += self.pair_force[a] * ((inv - 1.0) * size / self.wall_weight[a]);
+                    }
+                }
+                load
             })
+            .collect()
+    }
+
+    /// Pressure on every element, `P_k = L_k·n_k / s_k`; with the conservative walls this is
+    /// exactly `Σ_a ω_a 2 P*_ak W_ak` (3.73).
+    pub fn element_pressures(&self, particles: &Particles, elements: &Elements, element_pairs: &NeighbourList) -> Vec<f64> {
+        self.element_loads(particles, elements, element_pairs)
+            .iter()
+            .enumerate()
+            .map(|(k, l)| l.dot(&elements.normal[k]) / elements.size[k])
             .collect()
     }
 }

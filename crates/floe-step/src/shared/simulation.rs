@@ -24,9 +24,9 @@ pub struct WallInfo {
 /// Force and moment (about a reference point) of the fluid on one wall (3.74, 4.9).
 #[derive(Clone, Copy, Debug)]
 pub struct WallLoad {
-    /// `F = −Σ_k s_k P_k n_k`.
+    /// `F = −Σ_k L_k` (`−Σ_k s_k P_k n_k` for the conservative walls).
     pub force: Vector,
-    /// `τ = Σ_k (p_k − x_ref) × (−s_k P_k n_k)`.
+    /// `τ = Σ_k (p_k − x_ref) × (−L_k)`.
     pub moment: AngularVector,
 }
 
@@ -162,7 +162,7 @@ impl Simulation {
             None => &self.particles,
             Some(s) => &self.stage[s],
         };
-        self.solver.prepare(state, &self.pairs);
+        self.solver.prepare(state, &self.pairs, &self.elements, &self.wall_pairs);
         let summary = self.solver.rhs(state, &self.elements, &self.pairs, &self.wall_pairs, &mut self.derivatives);
         self.rhs_evaluations += 1;
         self.pair_evaluations += self.pairs.total() as u64;
@@ -329,30 +329,39 @@ impl Simulation {
         Ok(())
     }
 
-    /// Pressure on every wall element (3.73) for the current state.
-    pub fn element_pressures(&mut self) -> Vec<f64> {
+    /// Momentum rate every element gives the fluid in the current state (the element's load
+    /// is its opposite); see `FluidSolver::element_loads`.
+    pub fn element_loads(&mut self) -> Vec<Vector> {
         let pool = self.pool.clone();
         pool.install(|| {
             self.rebuild_lists(false);
-            self.solver.prepare(&self.particles, &self.pairs);
+            self.evaluate(None);
             let radius = self.list_radius();
             let grid = CellGrid::build(&self.particles.position, radius);
-            let element_pairs = NeighbourList::build(&self.elements.position, &self.particles.position, &grid, radius, false);
-            self.solver.element_pressures(&self.particles, &self.elements, &element_pairs)
+            let element_pairs =
+                NeighbourList::build(&self.elements.position, &self.particles.position, &grid, radius, false);
+            self.solver.element_loads(&self.particles, &self.elements, &element_pairs)
         })
     }
 
-    /// Force and moment about `reference` of the fluid on every wall, from the element
-    /// pressures (3.74).
+    /// Pressure on every wall element, `P_k = L_k·n_k/s_k` (3.73 for the conservative walls).
+    pub fn element_pressures(&mut self) -> Vec<f64> {
+        let loads = self.element_loads();
+        loads.iter().enumerate().map(|(k, l)| l.dot(&self.elements.normal[k]) / self.elements.size[k]).collect()
+    }
+
+    /// Force and moment about `reference` of the fluid on every wall (3.74): the opposite of the
+    /// momentum its elements give the fluid, so the walls receive exactly minus the non-gravity
+    /// force on the fluid.
     pub fn wall_loads(&mut self, reference: &Vector) -> Vec<WallLoad> {
-        let pressures = self.element_pressures();
+        let loads = self.element_loads();
         self.walls
             .iter()
             .map(|w| {
                 let mut force = Vector::zeros();
                 let mut torque = AngularVector::default();
                 for k in w.elements.clone() {
-                    let f = self.elements.normal[k] * (-self.elements.size[k] * pressures[k]);
+                    let f = -loads[k];
                     force += f;
                     torque += moment(&(self.elements.position[k] - reference), &f);
                 }
