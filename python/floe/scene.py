@@ -87,7 +87,7 @@ class Scene:
             except (TypeError, ValueError):
                 raise ValueError(f"domain must be a (lower, upper) pair, got {domain!r}") from None
             lo, hi = point("domain lower", lower, dim), point("domain upper", upper, dim)
-            if not all(h > lo_ for lo_, h in zip(lo, hi)):
+            if not all(h > lo_ for lo_, h in zip(lo, hi, strict=True)):
                 raise ValueError(f"domain upper {hi} must exceed lower {lo} on every axis")
             domain = (lo, hi)
         self.options = dict(

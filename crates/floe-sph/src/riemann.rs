@@ -78,6 +78,12 @@ fn wave_function(p: f64, side: &Side, eos: &Tait) -> (f64, f64) {
 /// Exact solution by Newton iteration on `f_L(P*) + f_R(P*) + u_R − u_L = 0`, safeguarded by
 /// bisection; converges to a relative pressure tolerance of 1e-14 of `ρ0 c0²`.
 pub fn exact(l: &Side, r: &Side, eos: &Tait) -> Star {
+    let valid = |s: &Side| s.rho > 0.0 && s.rho.is_finite() && s.u.is_finite() && s.p.is_finite() && s.c.is_finite();
+    if !(valid(l) && valid(r)) {
+        // A non-physical state (vacuum or NaN from an extrapolation): no solution; the NaN
+        // makes the step fail with a clear error instead of an endless bracket search.
+        return Star { u: f64::NAN, p: f64::NAN, rho: f64::NAN };
+    }
     let residual = |p: f64| {
         let (fl, dl) = wave_function(p, l, eos);
         let (fr, dr) = wave_function(p, r, eos);
@@ -87,8 +93,13 @@ pub fn exact(l: &Side, r: &Side, eos: &Tait) -> Star {
     // Bracket: the residual is increasing in p.
     let mut lo = p_min;
     let mut hi = l.p.max(r.p).max(0.0) + eos.b;
+    let mut tries = 0;
     while residual(hi).0 < 0.0 {
         hi = 2.0 * hi + eos.b;
+        tries += 1;
+        if tries > 200 || !hi.is_finite() {
+            return Star { u: f64::NAN, p: f64::NAN, rho: f64::NAN };
+        }
     }
     if residual(lo).0 > 0.0 {
         // The two rarefactions open a cavity: the star state is at the cavitation limit.

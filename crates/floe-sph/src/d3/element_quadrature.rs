@@ -1,8 +1,7 @@
 //! Quadrature over one 3D boundary element. Elements carry only a centre, a normal and an area,
-//! so each is integrated as a square of the same area in its plane, with 4×4 Gauss–Legendre
-//! points on each of 1, 4, 16 or 64 sub-squares (more when the particle is closer than the
-//! square's side). For the squares laid on boxes the shape is exact; for the sub-triangles of
-//! meshes it is an approximation whose error falls off with the particle's distance.
+//! so each is integrated as a square of the same area in its plane (4×4 Gauss–Legendre points).
+//! For the squares laid on boxes the shape is exact; for the sub-triangles of meshes it is an
+//! approximation whose error falls off with the particle's distance.
 
 use super::kernel::Kernel;
 use super::math::Vector;
@@ -10,7 +9,7 @@ use super::math::Vector;
 const NODES: [f64; 4] = [-0.8611363115940526, -0.3399810435848563, 0.3399810435848563, 0.8611363115940526];
 const WEIGHTS: [f64; 4] = [0.3478548451374538, 0.6521451548625461, 0.6521451548625461, 0.3478548451374538];
 
-/// Two unit vectors spanning the plane normal to `n` (a fixed choice for each n).
+/// Two unit vectors spanning the plane normal to `n`, with `u × v = n` (a fixed choice per n).
 #[inline]
 pub fn plane_basis(n: &Vector) -> (Vector, Vector) {
     let helper = if n.x.abs() < 0.9 { Vector::x() } else { Vector::y() };
@@ -18,41 +17,54 @@ pub fn plane_basis(n: &Vector) -> (Vector, Vector) {
     (u, n.cross(&u))
 }
 
-/// Calls `f(point, weight)` at the quadrature points of the element as seen from `xa`
-/// (weights sum to the area).
+/// Calls `f(point, weight)` at the 4×4 Gauss–Legendre points of the element's square (weights
+/// sum to the area). The integrands used with it are smooth on the scale of the element.
 #[inline]
-pub fn for_each_point(p: &Vector, n: &Vector, size: f64, xa: &Vector, mut f: impl FnMut(Vector, f64)) {
-    let side = size.sqrt();
-    let dist = (xa - p).dot(n).abs();
-    // Sub-squares no larger than ≈ the distance, so the integrand's peak (width ≈ dist) is
-    // resolved; 16 at most per side.
-    let splits = ((2.0 * side / dist.max(1e-300)).ceil() as usize).clamp(1, 16);
+pub fn for_each_point(p: &Vector, n: &Vector, size: f64, _xa: &Vector, mut f: impl FnMut(Vector, f64)) {
+    let half = 0.5 * size.sqrt();
     let (u, v) = plane_basis(n);
-    let sub = side / splits as f64;
-    let half = 0.5 * sub;
-    for a in 0..splits {
-        for b in 0..splits {
-            let centre = p + u * ((a as f64 + 0.5) * sub - 0.5 * side) + v * ((b as f64 + 0.5) * sub - 0.5 * side);
-            for i in 0..4 {
-                for j in 0..4 {
-                    f(centre + (u * NODES[i] + v * NODES[j]) * half, WEIGHTS[i] * WEIGHTS[j] * half * half);
-                }
-            }
+    for i in 0..4 {
+        for j in 0..4 {
+            f(p + (u * NODES[i] + v * NODES[j]) * half, WEIGHTS[i] * WEIGHTS[j] * half * half);
         }
     }
 }
 
-/// `μ_ak` in the surface form `∫_{S_k} T(r) ((x_a − x)·n_k) / r³ dS`.
+/// Signed solid angle of the triangle (a, b, c) seen from x (Van Oosterom & Strackee 1983),
+/// positive when x lies on the side its normal `(b − a) × (c − a)` points to.
+#[inline]
+fn triangle_solid_angle(x: &Vector, a: &Vector, b: &Vector, c: &Vector) -> f64 {
+    let (ra, rb, rc) = (a - x, b - x, c - x);
+    let (la, lb, lc) = (ra.norm(), rb.norm(), rc.norm());
+    let numerator = ra.dot(&rb.cross(&rc));
+    let denominator = la * lb * lc + ra.dot(&rb) * lc + ra.dot(&rc) * lb + rb.dot(&rc) * la;
+    -2.0 * numerator.atan2(denominator)
+}
+
+/// `μ_ak = ∫ T(r) dΩ` over the solid angle of the element, written as
+/// `T(0) Ω_k − ∫_{S_k} (T(0) − T(r)) ((x_a − x)·n_k)/r³ dS`: the exact solid angle of the square
+/// carries the singular part, and the remaining integrand (≈ W(0)·d/3 near the wall) is smooth,
+/// so 4×4 points suffice at any distance.
 #[inline]
 pub fn cut_fraction(kernel: &Kernel, xa: &Vector, p: &Vector, n: &Vector, size: f64) -> f64 {
-    let mut mu = 0.0;
+    let half = 0.5 * size.sqrt();
+    let d = (xa - p).dot(n);
+    if d.abs() >= kernel.support {
+        return 0.0;
+    }
+    let (u, v) = plane_basis(n);
+    let corners = [p - u * half - v * half, p + u * half - v * half, p + u * half + v * half, p - u * half + v * half];
+    let omega = triangle_solid_angle(xa, &corners[0], &corners[1], &corners[2])
+        + triangle_solid_angle(xa, &corners[0], &corners[2], &corners[3]);
+    let t0 = kernel.radial_tail(0.0);
+    let mut smooth = 0.0;
     for_each_point(p, n, size, xa, |x, w| {
-        let d = xa - x;
-        let r2 = d.norm_squared();
-        if r2 < kernel.support_sq() && r2 > 0.0 {
-            let r = r2.sqrt();
-            mu += w * kernel.radial_tail(r) * d.dot(n) / (r2 * r);
+        let r = xa - x;
+        let r2 = r.norm_squared();
+        if r2 > 0.0 {
+            let rr = r2.sqrt();
+            smooth += w * (t0 - kernel.radial_tail(rr)) * r.dot(n) / (r2 * rr);
         }
     });
-    mu
+    t0 * omega - smooth
 }

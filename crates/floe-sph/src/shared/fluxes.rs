@@ -126,7 +126,13 @@ impl FluxContext<'_> {
         }
         let d = (target - self.particles.position[a]) * self.wall_reconstruction;
         let g: &Matrix = &self.grads.velocity[a];
-        (p.density[a] + self.grads.density[a].dot(&d), p.velocity[a] + g * d)
+        let rho = p.density[a] + self.grads.density[a].dot(&d);
+        if rho > 0.0 {
+            (rho, p.velocity[a] + g * d)
+        } else {
+            // A gradient so steep that the extrapolation leaves the physical range.
+            (p.density[a], p.velocity[a])
+        }
     }
 
     /// Star pressure of the wall partial Riemann problem between particle a and element k

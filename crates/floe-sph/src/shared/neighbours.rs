@@ -37,6 +37,9 @@ impl CellGrid {
             }
             cell *= (total / max_cells).powf(1.0 / DIM as f64).max(1.01);
         }
+        if !cell.is_finite() {
+            cell = min_cell;
+        }
         let mut dims = [1usize; DIM];
         for (i, d) in dims.iter_mut().enumerate() {
             *d = (extent[i] / cell).floor() as usize + 1;
@@ -71,6 +74,7 @@ impl CellGrid {
     fn coords(&self, x: &Vector) -> [isize; DIM] {
         let mut c = [0isize; DIM];
         for (i, ci) in c.iter_mut().enumerate() {
+            // NaN maps to 0 and ±inf saturates: the caller's state check reports such points.
             *ci = ((x[i] - self.origin[i]) * self.inv_cell).floor() as isize;
         }
         c
@@ -127,9 +131,15 @@ impl CellGrid {
     }
 }
 
-/// Lower and upper corners of the bounding box of `points` (not empty).
+/// Lower and upper corners of the bounding box of the finite points among `points` (the
+/// origin when there is none). Non-finite points are left out so that a state gone bad still
+/// sorts (into the border cells) and the failure is reported by the state check.
 pub fn bounding_box(points: &[Vector]) -> (Vector, Vector) {
-    points.iter().fold((points[0], points[0]), |(lo, hi), x| (lo.inf(x), hi.sup(x)))
+    let mut finite = points.iter().filter(|x| x.iter().all(|c| c.is_finite()));
+    match finite.next() {
+        None => (Vector::zeros(), Vector::zeros()),
+        Some(first) => finite.fold((*first, *first), |(lo, hi), x| (lo.inf(x), hi.sup(x))),
+    }
 }
 
 /// For every query point, the indices of the points closer than a radius, stored compressed.
@@ -246,6 +256,16 @@ mod tests {
             got.sort_unstable();
             assert_eq!(&got, expected, "particle {a}");
         }
+    }
+
+    #[test]
+    fn non_finite_points_do_not_hang_the_grid() {
+        let mut pts = cloud(20, 5);
+        pts.push(Vector::from_element(f64::NAN));
+        pts.push(Vector::from_element(f64::INFINITY));
+        let grid = CellGrid::build(&pts, 0.5);
+        let list = NeighbourList::build(&pts, &pts, &grid, 0.5, true);
+        assert_eq!(list.of(0).len(), naive_neighbours(&pts[..1], &pts, 0.5, false)[0].len() - 1);
     }
 
     #[test]

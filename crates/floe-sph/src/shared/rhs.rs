@@ -20,7 +20,8 @@ use rayon::prelude::*;
 pub struct RhsSummary {
     /// max_a (c_a + |u_a − u0_a|) and the particle index where it is reached.
     pub max_signal_speed: (f64, usize),
-    /// max_a |d(mu)_a/dt| / m_a (gravity included) and the particle index.
+    /// max_a |d(mu)_a/dt| / m_a (gravity included) and the particle index; +∞ when some
+    /// particle's rate is not finite.
     pub max_acceleration: (f64, usize),
 }
 
@@ -47,10 +48,11 @@ pub struct FluidSolver {
     wall_weight: Vec<f64>,
 }
 
+/// Largest value and its index; NaN counts as +∞ so that a non-finite rate is never hidden.
 fn max_with_index(values: impl IndexedParallelIterator<Item = f64>) -> (f64, usize) {
     values
         .enumerate()
-        .map(|(i, v)| (v, i))
+        .map(|(i, v)| (if v.is_nan() { f64::INFINITY } else { v }, i))
         .reduce(|| (f64::NEG_INFINITY, usize::MAX), |a, b| if b.0 > a.0 || (b.0 == a.0 && b.1 < a.1) { b } else { a })
 }
 

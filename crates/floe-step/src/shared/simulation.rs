@@ -202,6 +202,18 @@ impl Simulation {
             s.clone_from(&self.particles);
         }
         let summary = self.evaluate(None);
+        if !summary.max_acceleration.0.is_finite() || !summary.max_signal_speed.0.is_finite() {
+            let (_, a) = summary.max_acceleration;
+            let a = if summary.max_acceleration.0.is_finite() { summary.max_signal_speed.1 } else { a };
+            return Err(self.failure(
+                FailureKind::NonFinite,
+                a,
+                format!(
+                    "the rates of change are not finite (max acceleration {:e} m/s², max signal speed {:e} m/s)",
+                    summary.max_acceleration.0, summary.max_signal_speed.0
+                ),
+            ));
+        }
         let (dt_limit, limiting) = self.time_step(&summary);
         if !(dt_limit >= self.min_dt) {
             return Err(self.failure(
