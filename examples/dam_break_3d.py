@@ -24,7 +24,7 @@ converge towards the 2D result.
     python examples/dam_break_3d.py                       # H = 0.5 m, 10 particles over H
     python examples/dam_break_3d.py --resolution 16 --until 3 --out out/
 
-The plotting and front helpers come from ``dam_break_2d.py`` in the same folder.
+The plotting and front helpers come from ``floe.demo`` (the 2D dam break).
 """
 
 from __future__ import annotations
@@ -37,7 +37,7 @@ import time
 
 import floe
 import numpy as np
-from dam_break_2d import (
+from floe.demo import (
     TANK_HEIGHT,
     TANK_LENGTH,
     G,

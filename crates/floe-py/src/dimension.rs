@@ -151,7 +151,7 @@ macro_rules! dimension_bindings {
                     let mut e = Elements::default();
                     for k in 0..p.len() {
                         let normal = vector_from_slice(&n[k]);
-                        if !(normal.norm() > 0.0) {
+                        if normal.norm().is_nan() || normal.norm() <= 0.0 {
                             return Err(PyValueError::new_err(format!("normal {k} of wall '{name}' is zero or not finite")));
                         }
                         e.push(vector_from_slice(&p[k]), normal, s[k], 0);

@@ -66,7 +66,7 @@ impl Tait {
             return self.density(p);
         }
         let guess = rho_ref + (p - p_ref) / (c_ref * c_ref);
-        if !(guess > 0.0) {
+        if guess.is_nan() || guess <= 0.0 {
             return self.density(p);
         }
         let (pg, c) = self.pressure_and_sound_speed(guess);

@@ -9,6 +9,9 @@
 //! into [`d2`] and [`d3`], each with its own `math` module (`floe_math::d2` / `floe_math::d3`).
 //! Dimension-free pieces (equation of state, 1D Riemann solvers, settings) live at the root.
 
+// `src/shared/` is compiled once per dimension on purpose (see above).
+#![allow(clippy::duplicate_mod)]
+
 #[macro_use]
 mod profiling;
 pub mod config;

@@ -118,7 +118,7 @@ pub fn exact(l: &Side, r: &Side, eos: &Tait) -> Star {
             lo = p;
         }
         let mut next = p - f / df;
-        if !(next > lo && next < hi) || !next.is_finite() {
+        if next <= lo || next >= hi || !next.is_finite() {
             next = 0.5 * (lo + hi);
         }
         if (next - p).abs() <= tol || hi - lo <= tol {

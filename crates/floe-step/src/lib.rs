@@ -6,6 +6,9 @@
 //! non-finite or escaped particle, or a collapsing time step, is rolled back and reported.
 //! Shared sources in `src/shared/` are compiled once per dimension into [`d2`] and [`d3`].
 
+// `src/shared/` is compiled once per dimension on purpose (see above).
+#![allow(clippy::duplicate_mod)]
+
 pub mod error;
 pub use error::{FailureKind, StepError};
 

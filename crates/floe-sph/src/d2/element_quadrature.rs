@@ -3,8 +3,8 @@
 use super::kernel::Kernel;
 use super::math::Vector;
 
-const NODES: [f64; 4] = [0.1834346424956498, 0.5255324099163290, 0.7966664774136267, 0.9602898564975363];
-const WEIGHTS: [f64; 4] = [0.3626837833783620, 0.3137066458778873, 0.2223810344533745, 0.1012285362903763];
+const NODES: [f64; 4] = [0.1834346424956498, 0.525532409916329, 0.7966664774136267, 0.9602898564975363];
+const WEIGHTS: [f64; 4] = [0.362683783378362, 0.3137066458778873, 0.2223810344533745, 0.1012285362903763];
 
 /// Calls `f(point, weight)` at the 8 Gauss–Legendre points of the segment (weights sum to its
 /// length); the kernel integrands along a segment are smooth, so `_xa` is not needed.

@@ -121,8 +121,8 @@ mod tests {
         let mut worst_rho: f64 = 0.0;
         let mut worst_u: f64 = 0.0;
         let mut interior = 0;
-        for k in 0..x.len() {
-            let inside = (0..DIM).all(|i| x[k][i] > 3.0 * dx && x[k][i] < (n as f64 - 3.0) * dx);
+        for (k, xk) in x.iter().enumerate() {
+            let inside = (0..DIM).all(|i| xk[i] > 3.0 * dx && xk[i] < (n as f64 - 3.0) * dx);
             if kind == GradientKind::Plain && !inside {
                 continue;
             }

@@ -215,7 +215,7 @@ impl Simulation {
             ));
         }
         let (dt_limit, limiting) = self.time_step(&summary);
-        if !(dt_limit >= self.min_dt) {
+        if dt_limit.is_nan() || dt_limit < self.min_dt {
             return Err(self.failure(
                 FailureKind::TimeStepCollapse,
                 limiting,
