@@ -8,15 +8,9 @@ impl Limiter {
     #[inline]
     pub fn apply(self, own: f64, pair: f64) -> f64 {
         match self {
-            Limiter::Minmod => {
-                if own * pair <= 0.0 {
-                    0.0
-                } else if own.abs() < pair.abs() {
-                    own
-                } else {
-                    pair
-                }
-            }
+            // Branch-free: ½(sign a + sign b)·min(|a|, |b|) is 0 when the signs differ and when
+            // either is 0, and the smaller in magnitude otherwise.
+            Limiter::Minmod => 0.5 * (own.signum() + pair.signum()) * own.abs().min(pair.abs()),
             Limiter::VanLeer => {
                 let prod = own * pair;
                 if prod <= 0.0 {
@@ -26,5 +20,24 @@ impl Limiter {
                 }
             }
         }
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn limiters_are_tvd() {
+        for lim in [Limiter::Minmod, Limiter::VanLeer] {
+            assert_eq!(lim.apply(1.0, -2.0), 0.0);
+            assert_eq!(lim.apply(0.0, 2.0), 0.0);
+            assert_eq!(lim.apply(-3.0, 0.0), 0.0);
+            let v = lim.apply(1.0, 3.0);
+            assert!(v > 0.0 && v <= 2.0 * 1.0, "{lim:?}: {v}");
+        }
+        assert_eq!(Limiter::Minmod.apply(1.0, 3.0), 1.0);
+        assert_eq!(Limiter::Minmod.apply(-4.0, -3.0), -3.0);
+        assert_eq!(Limiter::VanLeer.apply(1.0, 3.0), 1.5);
     }
 }

@@ -1,5 +1,5 @@
 //! Quadrature over one 3D boundary element. Elements carry only a centre, a normal and an area,
-//! so each is integrated as a square of the same area in its plane (4×4 Gauss–Legendre points).
+//! so each is integrated as a square of the same area in its plane (Gauss–Legendre points).
 //! For the squares laid on boxes the shape is exact; for the sub-triangles of meshes it is an
 //! approximation whose error falls off with the particle's distance.
 
@@ -17,12 +17,22 @@ pub fn plane_basis(n: &Vector) -> (Vector, Vector) {
     (u, n.cross(&u))
 }
 
-/// Calls `f(point, weight)` at the 4×4 Gauss–Legendre points of the element's square (weights
-/// sum to the area). The integrands used with it are smooth on the scale of the element.
+/// Calls `f(point, weight)` at Gauss–Legendre points of the element's square (weights sum to
+/// the area): 4×4 points when `xa` is within 1.5 sides of the centre, 2×2 beyond, where the
+/// smooth integrands used with it vary little across the element.
 #[inline]
-pub fn for_each_point(p: &Vector, n: &Vector, size: f64, _xa: &Vector, mut f: impl FnMut(Vector, f64)) {
-    let half = 0.5 * size.sqrt();
+pub fn for_each_point(p: &Vector, n: &Vector, size: f64, xa: &Vector, mut f: impl FnMut(Vector, f64)) {
+    let side = size.sqrt();
+    let half = 0.5 * side;
     let (u, v) = plane_basis(n);
+    if (xa - p).norm_squared() > 2.25 * size {
+        const NODE: f64 = 0.577_350_269_189_625_8;
+        let w = half * half;
+        for (a, b) in [(-NODE, -NODE), (NODE, -NODE), (-NODE, NODE), (NODE, NODE)] {
+            f(p + (u * a + v * b) * half, w);
+        }
+        return;
+    }
     for i in 0..4 {
         for j in 0..4 {
             f(p + (u * NODES[i] + v * NODES[j]) * half, WEIGHTS[i] * WEIGHTS[j] * half * half);

@@ -124,9 +124,16 @@ impl Kernel {
 }
 
 /// `∫_q^end Σ_i c_i t^i · t^(d−1) dt` for the polynomial with coefficients `c`.
+#[inline]
 fn tail(coefficients: &[f64], d: i32, q: f64, end: f64) -> f64 {
-    let antiderivative =
-        |t: f64| coefficients.iter().enumerate().map(|(i, c)| c * t.powi(i as i32 + d) / (i as i32 + d) as f64).sum::<f64>();
+    // t^d Σ_i c_i t^i / (i + d), by Horner's rule.
+    let antiderivative = |t: f64| {
+        let mut acc = 0.0;
+        for (i, c) in coefficients.iter().enumerate().rev() {
+            acc = acc * t + c / (i as i32 + d) as f64;
+        }
+        acc * t.powi(d)
+    };
     antiderivative(end) - antiderivative(q)
 }
 

@@ -179,32 +179,31 @@ impl NeighbourList {
             offsets.push(offsets.last().unwrap() + c);
         }
         let mut indices = vec![0u32; *offsets.last().unwrap() as usize];
-        const BLOCK: usize = 512;
-        let mut blocks = Vec::new();
-        let mut rest: &mut [u32] = &mut indices;
-        for start in (0..queries.len()).step_by(BLOCK) {
-            let end = (start + BLOCK).min(queries.len());
-            let len = (offsets[end] - offsets[start]) as usize;
-            let (mine, others) = rest.split_at_mut(len);
-            blocks.push((start, end, mine));
-            rest = others;
-        }
-        blocks.into_par_iter().for_each(|(start, end, out)| {
+        split_by_offsets(&mut indices, &offsets).into_par_iter().for_each(|(start, end, out)| {
             let mut k = 0;
             for a in start..end {
+                let first = k;
                 scan(a, &mut |j| {
                     out[k] = j;
                     k += 1;
                 });
+                // Ascending neighbours: the pairs (a, b > a) form the tail of a's list.
+                out[first..k].sort_unstable();
             }
         });
         Self { offsets, indices }
     }
 
-    /// The neighbours of query `a`.
+    /// The neighbours of query `a`, in ascending order.
     #[inline]
     pub fn of(&self, a: usize) -> &[u32] {
         &self.indices[self.offsets[a] as usize..self.offsets[a + 1] as usize]
+    }
+
+    /// Index of query `a`'s first slot in the flat list.
+    #[inline]
+    pub fn start(&self, a: usize) -> usize {
+        self.offsets[a] as usize
     }
 
     /// Total number of stored (query, neighbour) pairs.
@@ -215,6 +214,77 @@ impl NeighbourList {
     /// Bytes held by the list.
     pub fn bytes(&self) -> usize {
         4 * (self.offsets.capacity() + self.indices.capacity())
+    }
+}
+
+/// Splits `data` (laid out per item by the prefix sums `offsets`) into blocks of consecutive
+/// items, `(first item, end item, the block's slice)`, so that the blocks can be filled in
+/// parallel without sharing memory.
+pub fn split_by_offsets<'a, T>(data: &'a mut [T], offsets: &[u32]) -> Vec<(usize, usize, &'a mut [T])> {
+    const BLOCK: usize = 256;
+    let items = offsets.len() - 1;
+    let mut blocks = Vec::with_capacity(items / BLOCK + 1);
+    let mut rest = data;
+    for start in (0..items).step_by(BLOCK) {
+        let end = (start + BLOCK).min(items);
+        let len = (offsets[end] - offsets[start]) as usize;
+        let (mine, others) = rest.split_at_mut(len);
+        blocks.push((start, end, mine));
+        rest = others;
+    }
+    blocks
+}
+
+/// Numbering of the unordered pairs of a symmetric neighbour list (built with `skip_self`),
+/// so that each pair's flux is computed once and read by both particles. Pair (a, b), a < b,
+/// has the number `first_pair[a] + (its place among a's neighbours above a)`.
+#[derive(Clone, Debug, Default)]
+pub struct PairNumbering {
+    /// Where a's pairs with higher neighbours start in a's list (slot offset within the list).
+    pub first_upper: Vec<u32>,
+    /// Number of the first pair (a, b > a); `first_pair[n]` is the number of pairs.
+    pub first_pair: Vec<u32>,
+    /// For every slot of a lower neighbour b < a, the number of the pair (b, a).
+    pub lower_pair: Vec<u32>,
+}
+
+impl PairNumbering {
+    /// Numbers the pairs of `list` (symmetric, with ascending neighbours).
+    pub fn new(list: &NeighbourList) -> Self {
+        let n = list.offsets.len() - 1;
+        let first_upper: Vec<u32> =
+            (0..n).into_par_iter().map(|a| list.of(a).partition_point(|&b| (b as usize) < a) as u32).collect();
+        let mut first_pair = Vec::with_capacity(n + 1);
+        first_pair.push(0u32);
+        for a in 0..n {
+            let upper = list.of(a).len() as u32 - first_upper[a];
+            first_pair.push(first_pair[a] + upper);
+        }
+        let mut lower_pair = vec![u32::MAX; list.indices.len()];
+        split_by_offsets(&mut lower_pair, &list.offsets).into_par_iter().for_each(|(start, end, out)| {
+            let mut k = 0;
+            for a in start..end {
+                for (slot, &b) in list.of(a).iter().enumerate() {
+                    if slot < first_upper[a] as usize {
+                        let b = b as usize;
+                        let place = list.of(b).binary_search(&(a as u32)).expect("neighbour lists are symmetric");
+                        out[k] = first_pair[b] + (place as u32 - first_upper[b]);
+                    }
+                    k += 1;
+                }
+            }
+        });
+        Self { first_upper, first_pair, lower_pair }
+    }
+
+    /// Number of pairs.
+    pub fn pairs(&self) -> usize {
+        *self.first_pair.last().unwrap_or(&0) as usize
+    }
+
+    /// Bytes held.
+    pub fn bytes(&self) -> usize {
+        4 * (self.first_upper.capacity() + self.first_pair.capacity() + self.lower_pair.capacity())
     }
 }
 
@@ -256,6 +326,33 @@ mod tests {
             got.sort_unstable();
             assert_eq!(&got, expected, "particle {a}");
         }
+    }
+
+    #[test]
+    fn pair_numbering_gives_each_pair_one_number_seen_from_both_sides() {
+        let pts = cloud(400, 9);
+        let grid = CellGrid::build(&pts, 0.4);
+        let list = NeighbourList::build(&pts, &pts, &grid, 0.4, true);
+        let numbering = PairNumbering::new(&list);
+        let mut owner = vec![(u32::MAX, u32::MAX); numbering.pairs()];
+        for a in 0..pts.len() {
+            let fu = numbering.first_upper[a] as usize;
+            for (slot, &b) in list.of(a).iter().enumerate() {
+                if slot >= fu {
+                    assert!(b as usize > a);
+                    let number = numbering.first_pair[a] as usize + slot - fu;
+                    assert_eq!(owner[number], (u32::MAX, u32::MAX));
+                    owner[number] = (a as u32, b);
+                }
+            }
+        }
+        for a in 0..pts.len() {
+            for (slot, &b) in list.of(a).iter().enumerate().take(numbering.first_upper[a] as usize) {
+                let number = numbering.lower_pair[list.start(a) + slot] as usize;
+                assert_eq!(owner[number], (b, a as u32));
+            }
+        }
+        assert!(owner.iter().all(|o| o.0 != u32::MAX));
     }
 
     #[test]

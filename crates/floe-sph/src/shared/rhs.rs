@@ -7,7 +7,7 @@ use super::fluxes::FluxContext;
 use super::gradient::Gradients;
 use super::kernel::Kernel;
 use super::math::Vector;
-use super::neighbours::NeighbourList;
+use super::neighbours::{split_by_offsets, NeighbourList, PairNumbering};
 use super::particles::{Derivatives, Particles};
 use super::primitives::Primitives;
 use super::wall_fraction::{cut_fraction, wall_gradient};
@@ -46,6 +46,11 @@ pub struct FluidSolver {
     pair_force: Vec<Vector>,
     /// Σ_k |G_ak| of every particle in the last right-hand side.
     wall_weight: Vec<f64>,
+    /// Per pair (numbered by [`PairNumbering`]): mass flux, momentum flux and
+    /// `(u0_b − u0_a)·∇_a W_ab` of the pair (a < b), computed once and read by both particles.
+    pair_mass: Vec<f64>,
+    pair_momentum: Vec<Vector>,
+    pair_divergence: Vec<f64>,
 }
 
 /// Largest value and its index; NaN counts as +∞ so that a non-finite rate is never hidden.
@@ -71,6 +76,9 @@ impl FluidSolver {
             gamma: Vec::new(),
             pair_force: Vec::new(),
             wall_weight: Vec::new(),
+            pair_mass: Vec::new(),
+            pair_momentum: Vec::new(),
+            pair_divergence: Vec::new(),
         }
     }
 
@@ -151,14 +159,16 @@ impl FluidSolver {
     ///               + ω_a Σ_k 2 P*_ak G_ak] + m_a g`,
     ///
     /// with `G_ak = s_k W_ak n_k` and γ̂ = 1 for the conservative walls (eq. 3.70 exactly).
-    /// Each pair flux is computed with the lower index as the left state, so the two particles
-    /// of a pair receive bit-for-bit opposite fluxes: away from walls mass and momentum are
-    /// conserved to round-off, and the result does not depend on the number of threads.
+    /// Each pair flux is computed once, with the lower index as the left state, and added to
+    /// one particle and subtracted from the other, so the two receive bit-for-bit opposite
+    /// fluxes: away from walls mass and momentum are conserved to round-off, and the result
+    /// does not depend on the number of threads. `numbering` must belong to `pairs`.
     pub fn rhs(
         &mut self,
         particles: &Particles,
         elements: &Elements,
         pairs: &NeighbourList,
+        numbering: &PairNumbering,
         wall_pairs: &NeighbourList,
         out: &mut Derivatives,
     ) -> RhsSummary {
@@ -170,13 +180,56 @@ impl FluidSolver {
         out.momentum.resize(n, Vector::zeros());
         let mut pair_force = std::mem::take(&mut self.pair_force);
         let mut wall_weight = std::mem::take(&mut self.wall_weight);
+        let mut pair_mass = std::mem::take(&mut self.pair_mass);
+        let mut pair_momentum = std::mem::take(&mut self.pair_momentum);
+        let mut pair_divergence = std::mem::take(&mut self.pair_divergence);
         pair_force.resize(n, Vector::zeros());
         wall_weight.resize(n, 0.0);
+        let np = numbering.pairs();
+        pair_mass.resize(np, 0.0);
+        pair_momentum.resize(np, Vector::zeros());
+        pair_divergence.resize(np, 0.0);
+        {
+            let this = &*self;
+            let ctx = this.context(particles);
+            let prims = &this.prims;
+            // Pass 1: the flux of every pair (a, b > a), once.
+            let offsets = &numbering.first_pair;
+            split_by_offsets(&mut pair_mass, offsets)
+                .into_par_iter()
+                .zip(split_by_offsets(&mut pair_momentum, offsets))
+                .zip(split_by_offsets(&mut pair_divergence, offsets))
+                .for_each(|(((start, end, mass), (_, _, momentum)), (_, _, divergence))| {
+                    let mut k = 0;
+                    for a in start..end {
+                        let upper = &pairs.of(a)[numbering.first_upper[a] as usize..];
+                        for &b in upper {
+                            let b = b as usize;
+                            match ctx.pair(a, b) {
+                                Some(flux) => {
+                                    mass[k] = flux.mass;
+                                    momentum[k] = flux.momentum;
+                                    divergence[k] = (prims.transport[b] - prims.transport[a]).dot(&flux.grad);
+                                }
+                                None => {
+                                    mass[k] = 0.0;
+                                    momentum[k] = Vector::zeros();
+                                    divergence[k] = 0.0;
+                                }
+                            }
+                            k += 1;
+                        }
+                    }
+                });
+        }
         {
             let this = &*self;
             let ctx = this.context(particles);
             let prims = &this.prims;
             let g = this.gravity;
+            let (pair_mass, pair_momentum, pair_divergence) = (&pair_mass, &pair_momentum, &pair_divergence);
+            // Pass 2: every particle gathers its pairs (+ as the lower index, − as the upper)
+            // and its walls.
             out.position
                 .par_iter_mut()
                 .zip(out.volume.par_iter_mut())
@@ -190,14 +243,21 @@ impl FluidSolver {
                     let mut mass = 0.0;
                     let mut momentum = Vector::zeros();
                     let mut div = 0.0;
-                    for &b in pairs.of(a) {
+                    let base = pairs.start(a);
+                    let first_upper = numbering.first_upper[a] as usize;
+                    let first_pair = numbering.first_pair[a] as usize;
+                    for (slot, &b) in pairs.of(a).iter().enumerate() {
                         let b = b as usize;
-                        let (i, j, sign) = if a < b { (a, b, 1.0) } else { (b, a, -1.0) };
-                        if let Some(flux) = ctx.pair(i, j) {
-                            mass += sign * flux.mass;
-                            momentum += flux.momentum * sign;
-                            // ∇_a W_ab is ∇_i W_ij when a = i and its opposite when a = j.
-                            div += sign * particles.volume[b] * (prims.transport[b] - u0a).dot(&flux.grad);
+                        if slot < first_upper {
+                            let q = numbering.lower_pair[base + slot] as usize;
+                            mass -= pair_mass[q];
+                            momentum -= pair_momentum[q];
+                            div += particles.volume[b] * pair_divergence[q];
+                        } else {
+                            let q = first_pair + slot - first_upper;
+                            mass += pair_mass[q];
+                            momentum += pair_momentum[q];
+                            div += particles.volume[b] * pair_divergence[q];
                         }
                     }
                     let mut wall_momentum = Vector::zeros();
@@ -225,6 +285,9 @@ impl FluidSolver {
         }
         self.pair_force = pair_force;
         self.wall_weight = wall_weight;
+        self.pair_mass = pair_mass;
+        self.pair_momentum = pair_momentum;
+        self.pair_divergence = pair_divergence;
         let prims = &self.prims;
         let max_signal_speed = max_with_index(
             prims

@@ -3,7 +3,7 @@
 
 use super::math::{moment, AngularVector, Vector, DIM};
 use super::sph::elements::Elements;
-use super::sph::neighbours::{CellGrid, NeighbourList};
+use super::sph::neighbours::{CellGrid, NeighbourList, PairNumbering};
 use super::sph::particles::{Derivatives, Particles};
 use super::sph::rhs::{FluidSolver, RhsSummary};
 use crate::error::{FailureKind, StepError};
@@ -60,6 +60,7 @@ pub struct Simulation {
     stage: [Particles; 2],
     derivatives: Derivatives,
     pairs: NeighbourList,
+    numbering: PairNumbering,
     wall_pairs: NeighbourList,
     list_origin: Vec<Vector>,
     /// Neighbour-list rebuilds at step starts so far.
@@ -105,6 +106,7 @@ impl Simulation {
             stage: [Particles::default(), Particles::default()],
             derivatives: Derivatives::default(),
             pairs: NeighbourList::default(),
+            numbering: PairNumbering::default(),
             wall_pairs: NeighbourList::default(),
             list_origin: Vec::new(),
             rebuilds: 0,
@@ -135,6 +137,7 @@ impl Simulation {
         }
         let x = &self.particles.position;
         self.pairs = NeighbourList::build(x, x, &grid, radius, true);
+        self.numbering = PairNumbering::new(&self.pairs);
         self.wall_pairs = if self.elements.is_empty() {
             NeighbourList::build(x, &[], &CellGrid::build(&[], radius), radius, false)
         } else {
@@ -163,7 +166,8 @@ impl Simulation {
             Some(s) => &self.stage[s],
         };
         self.solver.prepare(state, &self.pairs, &self.elements, &self.wall_pairs);
-        let summary = self.solver.rhs(state, &self.elements, &self.pairs, &self.wall_pairs, &mut self.derivatives);
+        let summary =
+            self.solver.rhs(state, &self.elements, &self.pairs, &self.numbering, &self.wall_pairs, &mut self.derivatives);
         self.rhs_evaluations += 1;
         self.pair_evaluations += self.pairs.total() as u64;
         summary
@@ -401,7 +405,9 @@ impl Simulation {
         let derivs = 2.0 * v + 16.0;
         let prims = 2.0 * v + 24.0;
         let grads = v + (DIM * DIM * 8) as f64;
-        let lists = (self.pairs.bytes() + self.wall_pairs.bytes()) as f64 / n;
+        let per_pair = (16 + std::mem::size_of::<Vector>()) as f64; // stored pair fluxes
+        let lists = (self.pairs.bytes() + self.numbering.bytes() + self.wall_pairs.bytes()) as f64 / n
+            + per_pair * self.numbering.pairs() as f64 / n;
         3.0 * state + v + derivs + prims + grads + lists
     }
 }
