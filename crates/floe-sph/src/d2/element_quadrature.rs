@@ -43,3 +43,11 @@ pub fn cut_fraction(kernel: &Kernel, xa: &Vector, p: &Vector, n: &Vector, size: 
     }
     d.signum() * mu * half
 }
+
+/// `(μ_ak, G_ak)` of the segment: μ in the angle form, `G = n ∫ W dl` on the Gauss points.
+#[inline]
+pub fn wall_terms(kernel: &Kernel, xa: &Vector, p: &Vector, n: &Vector, size: f64) -> (f64, Vector) {
+    let mut integral = 0.0;
+    for_each_point(p, n, size, xa, |x, w| integral += w * kernel.value((xa - x).norm()));
+    (cut_fraction(kernel, xa, p, n, size), n * integral)
+}

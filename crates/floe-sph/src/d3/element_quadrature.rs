@@ -78,3 +78,31 @@ pub fn cut_fraction(kernel: &Kernel, xa: &Vector, p: &Vector, n: &Vector, size: 
     });
     t0 * omega - smooth
 }
+
+/// `(μ_ak, G_ak)` together, sharing the quadrature points (see [`cut_fraction`] and
+/// `wall_fraction::wall_gradient`).
+#[inline]
+pub fn wall_terms(kernel: &Kernel, xa: &Vector, p: &Vector, n: &Vector, size: f64) -> (f64, Vector) {
+    let d = (xa - p).dot(n);
+    if d.abs() >= kernel.support {
+        return (0.0, Vector::zeros());
+    }
+    let half = 0.5 * size.sqrt();
+    let (u, v) = plane_basis(n);
+    let corners = [p - u * half - v * half, p + u * half - v * half, p + u * half + v * half, p - u * half + v * half];
+    let omega = triangle_solid_angle(xa, &corners[0], &corners[1], &corners[2])
+        + triangle_solid_angle(xa, &corners[0], &corners[2], &corners[3]);
+    let t0 = kernel.radial_tail(0.0);
+    let mut smooth = 0.0;
+    let mut integral = 0.0;
+    for_each_point(p, n, size, xa, |x, w| {
+        let r = xa - x;
+        let r2 = r.norm_squared();
+        if r2 > 0.0 {
+            let rr = r2.sqrt();
+            smooth += w * (t0 - kernel.radial_tail(rr)) * r.dot(n) / (r2 * rr);
+            integral += w * kernel.value(rr);
+        }
+    });
+    (t0 * omega - smooth, n * integral)
+}

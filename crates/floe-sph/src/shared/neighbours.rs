@@ -200,6 +200,12 @@ impl NeighbourList {
         &self.indices[self.offsets[a] as usize..self.offsets[a + 1] as usize]
     }
 
+    /// Prefix sums of the list lengths (`offsets[a]..offsets[a+1]` are a's slots).
+    #[inline]
+    pub fn offsets(&self) -> &[u32] {
+        &self.offsets
+    }
+
     /// Index of query `a`'s first slot in the flat list.
     #[inline]
     pub fn start(&self, a: usize) -> usize {

@@ -10,7 +10,7 @@ use super::math::Vector;
 use super::neighbours::{split_by_offsets, NeighbourList, PairNumbering};
 use super::particles::{Derivatives, Particles};
 use super::primitives::Primitives;
-use super::wall_fraction::{cut_fraction, wall_gradient};
+use super::wall_fraction::{wall_gradient, wall_terms};
 use crate::config::{FluidConfig, Order, WallTreatment};
 use crate::eos::Tait;
 use rayon::prelude::*;
@@ -51,6 +51,14 @@ pub struct FluidSolver {
     pair_mass: Vec<f64>,
     pair_momentum: Vec<Vector>,
     pair_divergence: Vec<f64>,
+    /// Wall factor (G_ak or s_k W_ak n_k) of every (particle, element) slot of the wall list,
+    /// from [`FluidSolver::prepare`].
+    wall_factors: Vec<Vector>,
+}
+
+/// Offsets 0, 1, …, n: one slot per item (to split per-particle arrays like the lists).
+fn unit_offsets(n: usize) -> Vec<u32> {
+    (0..=n as u32).collect()
 }
 
 /// Largest value and its index; NaN counts as +∞ so that a non-finite rate is never hidden.
@@ -79,6 +87,7 @@ impl FluidSolver {
             pair_mass: Vec::new(),
             pair_momentum: Vec::new(),
             pair_divergence: Vec::new(),
+            wall_factors: Vec::new(),
         }
     }
 
@@ -98,24 +107,39 @@ impl FluidSolver {
                 pairs,
             );
         }
-        self.gamma.resize(particles.len(), 1.0);
-        if self.config.walls == WallTreatment::Consistent {
-            let kernel = &self.kernel;
-            self.gamma.par_iter_mut().enumerate().with_min_len(256).for_each(|(a, g)| {
-                let xa = particles.position[a];
-                let cut: f64 = wall_pairs
-                    .of(a)
-                    .iter()
-                    .map(|&k| {
-                        let k = k as usize;
-                        cut_fraction(kernel, &xa, &elements.position[k], &elements.normal[k], elements.size[k])
-                    })
-                    .sum();
-                *g = 1.0 - cut;
-            });
-        } else {
-            self.gamma.iter_mut().for_each(|g| *g = 1.0);
+        let mut gamma = std::mem::take(&mut self.gamma);
+        gamma.resize(particles.len(), 1.0);
+        let mut factors = std::mem::take(&mut self.wall_factors);
+        factors.resize(wall_pairs.total(), Vector::zeros());
+        {
+            let this = &*self;
+            let consistent = this.config.walls == WallTreatment::Consistent;
+            split_by_offsets(&mut factors, wall_pairs.offsets())
+                .into_par_iter()
+                .zip(split_by_offsets(&mut gamma, &unit_offsets(particles.len())))
+                .for_each(|((start, end, factor), (_, _, gamma))| {
+                    let mut k = 0;
+                    for a in start..end {
+                        let xa = particles.position[a];
+                        let mut cut = 0.0;
+                        for &e in wall_pairs.of(a) {
+                            let e = e as usize;
+                            if consistent {
+                                let (p, n, s) = (&elements.position[e], &elements.normal[e], elements.size[e]);
+                                let (mu, grad) = wall_terms(&this.kernel, &xa, p, n, s);
+                                cut += mu;
+                                factor[k] = grad;
+                            } else {
+                                factor[k] = this.wall_factor(&xa, e, elements);
+                            }
+                            k += 1;
+                        }
+                        gamma[a - start] = 1.0 - cut;
+                    }
+                });
         }
+        self.wall_factors = factors;
+        self.gamma = gamma;
     }
 
     fn context<'a>(&'a self, particles: &'a Particles) -> FluxContext<'a> {
@@ -238,7 +262,7 @@ impl FluidSolver {
                 .enumerate()
                 .with_min_len(128)
                 .for_each(|(a, (((dx, dvol), (dm, dmom)), (pf, ww)))| {
-                    let xa = particles.position[a];
+                    
                     let u0a = prims.transport[a];
                     let mut mass = 0.0;
                     let mut momentum = Vector::zeros();
@@ -262,9 +286,10 @@ impl FluidSolver {
                     }
                     let mut wall_momentum = Vector::zeros();
                     let mut weight = 0.0;
-                    for &k in wall_pairs.of(a) {
+                    let wall_base = wall_pairs.start(a);
+                    for (slot, &k) in wall_pairs.of(a).iter().enumerate() {
                         let k = k as usize;
-                        let factor = this.wall_factor(&xa, k, elements);
+                        let factor = this.wall_factors[wall_base + slot];
                         let size = factor.norm();
                         if size == 0.0 {
                             continue;

@@ -4,7 +4,7 @@
 //! `∇γ_a = Σ_k G_ak`, integrated by Gauss quadrature over the element (the per-dimension
 //! `element_quadrature` module; μ in 2D uses the angle form that stays exact near the wall).
 
-pub use super::element_quadrature::cut_fraction;
+pub use super::element_quadrature::{cut_fraction, wall_terms};
 use super::element_quadrature::for_each_point;
 use super::kernel::Kernel;
 use super::math::Vector;
@@ -116,6 +116,19 @@ mod tests {
             gamma(&kernel, &e, &x)
         };
         assert!((near_wall - 0.5).abs() < 0.03, "γ next to a flat wall = {near_wall}");
+    }
+
+    #[test]
+    fn combined_wall_terms_equal_the_separate_integrals() {
+        let kernel = Kernel::new(KernelKind::Wendland, 0.13);
+        let e = corner(0.1, 0.8);
+        let x = Vector::from_element(0.07);
+        for k in 0..e.len() {
+            let (p, n, s) = (&e.position[k], &e.normal[k], e.size[k]);
+            let (mu, g) = wall_terms(&kernel, &x, p, n, s);
+            assert!((mu - cut_fraction(&kernel, &x, p, n, s)).abs() < 1e-14);
+            assert!((g - wall_gradient(&kernel, &x, p, n, s)).norm() < 1e-12);
+        }
     }
 
     #[test]
