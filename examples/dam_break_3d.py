@@ -35,8 +35,9 @@ import os
 import sys
 import time
 
-import floe
 import numpy as np
+
+import floe
 from floe.demo import (
     TANK_HEIGHT,
     TANK_LENGTH,

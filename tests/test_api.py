@@ -5,9 +5,10 @@ from __future__ import annotations
 
 import math
 
-import floe
 import numpy as np
 import pytest
+
+import floe
 
 G = 9.81
 
@@ -375,3 +376,27 @@ def test_outputs_do_not_change_the_results():
     b.run(0.02, output_interval=0.004, callback=lambda s: read.append(s.positions))
     assert len(read) == 5
     assert_bit_identical(a, b)
+
+
+def test_fill_polygon_and_fill_mesh_place_lattices_inside():
+    """A 2D triangle and a pyvista box are filled with lattices at spacing dx whose particle
+    count matches the enclosed area/volume (every point at least dx/2 inside the polygon)."""
+    import pyvista as pv
+
+    scene = floe.Scene(2, 0.02)
+    scene.add_polyline_wall(np.array([[0.0, 0.0], [1.0, 0.0], [1.0, 1.0], [0.0, 1.0]]), closed=True)
+    n = scene.fill_polygon(np.array([[0.0, 0.0], [1.0, 0.0], [0.0, 0.5]]))
+    area = 0.25
+    assert 0.9 * area / 0.02**2 < n <= area / 0.02**2
+    sim = scene.build()
+    x = sim.positions
+    assert np.all(x[:, 1] <= 0.5 * (1.0 - x[:, 0]) + 1e-12)
+
+    scene3 = floe.Scene(3, 0.05)
+    tank = pv.Cube(center=(0.25, 0.25, 0.25), x_length=0.5, y_length=0.5, z_length=0.5).triangulate()
+    scene3.add_mesh_wall(tank, fluid="inside")
+    water = pv.Cube(center=(0.25, 0.25, 0.2), x_length=0.5, y_length=0.5, z_length=0.4)
+    assert scene3.fill_mesh(water) == 800  # 10 × 10 × 8 lattice points of the box
+    sim3 = scene3.build()
+    normals, positions = sim3.element_normals, sim3.element_positions
+    assert np.all(np.einsum("ij,ij->i", normals, np.array([0.25, 0.25, 0.25]) - positions) > 0)

@@ -2,9 +2,10 @@
 with no gravity and no walls total mass and momentum are conserved to round-off; with walls,
 the momentum the fluid receives from the walls is exactly minus the force on the walls."""
 
-import floe
 import numpy as np
 import pytest
+
+import floe
 
 
 def blob(dim, order, rng, threads=0):

@@ -6,10 +6,11 @@ The surge front must have reached the far wall (Ritter's dry-bed front travels a
 Martin & Moyce 1952 measured about 1.5–2 sqrt(gH) in the first instants), which makes the test
 fail if the fluid does not move."""
 
-import floe
 import numpy as np
 import pytest
 from conftest import G, outside_box
+
+import floe
 
 
 def dam_break(dim, order, cfl, n_height):

@@ -12,9 +12,10 @@ import sys
 import threading
 import time
 
-import floe
 import numpy as np
 import pytest
+
+import floe
 
 DX = 0.01
 NAN = float("nan")

@@ -43,8 +43,9 @@ import os
 import sys
 import time
 
-import floe
 import numpy as np
+
+import floe
 
 #: Tank length over the column height (Colagrossi & Landrini 2003).
 TANK_LENGTH = 5.366

@@ -207,8 +207,13 @@ class Scene:
         hi = np.array(surface.bounds[1::2])
         axes = [np.arange(lo[i] + 0.5 * self.dx, hi[i], self.dx) for i in range(3)]
         grid = np.stack(np.meshgrid(*axes, indexing="ij"), axis=-1).reshape(-1, 3)
-        selected = pv.PolyData(grid).select_enclosed_points(surface, check_surface=True)
-        inside = np.asarray(selected.point_data["SelectedPoints"]).astype(bool)
+        cloud = pv.PolyData(grid)
+        if hasattr(cloud, "select_interior_points"):  # pyvista >= 0.47
+            selected = cloud.select_interior_points(surface, check_surface=True)
+            inside = np.asarray(selected.point_data["selected_points"]).astype(bool)
+        else:
+            selected = cloud.select_enclosed_points(surface, check_surface=True)
+            inside = np.asarray(selected.point_data["SelectedPoints"]).astype(bool)
         return self.add_fluid(grid[inside], transport)
 
     def add_fluid(self, points, transport: str = "lagrangian", velocities=None) -> int:
