@@ -17,7 +17,6 @@
 //! one per core unless `FLOE_BENCH_THREADS` says otherwise.
 
 use criterion::{criterion_group, criterion_main, Criterion, Throughput};
-use floe_sph::Transport;
 use std::hint::black_box;
 use std::time::Duration;
 
@@ -37,25 +36,15 @@ fn threads() -> usize {
 
 /// The 2D dam break at spacing `dx`.
 fn dam_break_2d(dx: f64) -> floe_step::d2::Simulation {
-    use floe_step::d2::{math::Vector, SceneBuilder};
-    let mut scene = SceneBuilder::new(dx);
+    let mut scene = floe_step::d2::presets::dam_break(dx, H, TANK_LENGTH).expect("2D dam break scene");
     scene.threads = threads();
-    scene.add_box_walls(Vector::new(0.0, 0.0), Vector::new(TANK_LENGTH * H, 2.0 * H), false).expect("tank walls");
-    scene.fill_box(Vector::new(0.0, 0.0), Vector::new(2.0 * H, H), Transport::Lagrangian).expect("water column");
     scene.build().expect("2D dam break")
 }
 
 /// The 3D dam break at spacing `dx` (column spanning the tank's depth along y).
 fn dam_break_3d(dx: f64) -> floe_step::d3::Simulation {
-    use floe_step::d3::{math::Vector, SceneBuilder};
-    let mut scene = SceneBuilder::new(dx);
+    let mut scene = floe_step::d3::presets::dam_break(dx, H, TANK_LENGTH).expect("3D dam break scene");
     scene.threads = threads();
-    scene
-        .add_box_walls(Vector::new(0.0, 0.0, 0.0), Vector::new(TANK_LENGTH * H, H, 2.0 * H), false)
-        .expect("tank walls");
-    scene
-        .fill_box(Vector::new(0.0, 0.0, 0.0), Vector::new(2.0 * H, H, H), Transport::Lagrangian)
-        .expect("water column");
     scene.build().expect("3D dam break")
 }
 

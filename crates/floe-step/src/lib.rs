@@ -30,6 +30,7 @@ pub mod d2 {
     pub use floe_math::d2 as math;
     pub use floe_sph::d2 as sph;
     dimension_modules!();
+    pub mod presets;
 }
 
 /// Scenes and stepping in three dimensions.
@@ -37,4 +38,5 @@ pub mod d3 {
     pub use floe_math::d3 as math;
     pub use floe_sph::d3 as sph;
     dimension_modules!();
+    pub mod presets;
 }

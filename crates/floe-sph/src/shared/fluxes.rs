@@ -149,8 +149,17 @@ impl FluxContext<'_> {
         let left = Side::new(rho, un, self.eos);
         let right = Side { u: 2.0 * wall_un - un, ..left };
         let p = self.riemann.solve(&left, &right, self.eos).p;
-        let d = (self.particles.position[a] - elements.position[k]).dot(&elements.normal[k]);
-        if self.wall_contact_scale > 0.0 && d < self.wall_contact_range {
+        if self.wall_contact_scale == 0.0 {
+            return p;
+        }
+        // Contact pressure only for a particle whose foot lies on the element and which is
+        // within the range of its plane (or slightly through it): never for a particle beside
+        // another face of a convex body, which lies "behind" this face's plane.
+        let rel = self.particles.position[a] - elements.position[k];
+        let d = rel.dot(&elements.normal[k]);
+        let lateral = (rel - elements.normal[k] * d).norm();
+        let half_extent = if DIM == 2 { 0.5 * elements.size[k] } else { 0.5 * std::f64::consts::SQRT_2 * elements.size[k].sqrt() };
+        if d.abs() < self.wall_contact_range && lateral <= half_extent * (1.0 + 1e-9) {
             let t = 1.0 - d / self.wall_contact_range;
             p + self.wall_contact_scale * t * t
         } else {
