@@ -120,9 +120,12 @@ class Scene:
             point("lower", lower, self.dim), point("upper", upper, self.dim), bool(open_top)
         )
 
-    def add_wall_elements(self, positions, normals, sizes, name: str = "wall") -> int:
+    def add_wall_elements(self, positions, normals, sizes, name: str = "wall",
+                          two_sided: bool = False) -> int:
         """A wall given directly as boundary elements: centres (k, dim), unit normals pointing
-        into the fluid (k, dim) and sizes (k,) (lengths in 2D, areas in 3D)."""
+        into the fluid (k, dim) and sizes (k,) (lengths in 2D, areas in 3D). ``two_sided=True``
+        makes a thin plate with fluid on both sides (each element acts on a particle behind it
+        with its normal turned around)."""
         p = rows("positions", positions, self.dim)
         n = rows("normals", normals, self.dim)
         s = _floats("sizes", sizes, f"must be {p.shape[0]} positive finite numbers")
@@ -133,24 +136,26 @@ class Scene:
             raise ValueError(
                 f"sizes must be {p.shape[0]} positive finite numbers, got {s[bad[0]]} at {bad[0]}"
             )
-        return self._core.add_wall_elements(name, p, n, s)
+        return self._core.add_wall_elements(name, p, n, s, bool(two_sided))
 
     def add_polyline_wall(self, points, closed: bool = False, flip: bool = False,
-                          name: str = "polyline") -> int:
+                          name: str = "polyline", two_sided: bool = False) -> int:
         """A 2D wall along a polyline. Fluid lies on the left of the direction of travel (so a
-        counter-clockwise closed polygon holds fluid inside); ``flip=True`` swaps the side."""
+        counter-clockwise closed polygon holds fluid inside); ``flip=True`` swaps the side and
+        ``two_sided=True`` makes a thin plate with fluid on both sides."""
         if self.dim != 2:
             raise ValueError("add_polyline_wall is for 2D scenes; use add_mesh_wall in 3D")
         pts = rows("points", points, 2, min_rows=2)
         pos, nor, size = _core.polyline_elements(pts, bool(closed), self.dx)
-        return self.add_wall_elements(pos, -nor if flip else nor, size, name)
+        return self.add_wall_elements(pos, -nor if flip else nor, size, name, two_sided)
 
     def add_mesh_wall(self, vertices, triangles=None, fluid: str = "inside",
                       name: str = "mesh") -> int:
         """A 3D wall on a triangle mesh, given as (vertices, triangles) arrays or as a pyvista
         surface (triangulated here). ``fluid``: ``"inside"`` or ``"outside"`` a closed mesh
-        (orientation found from its signed volume), or ``"front"``/``"back"`` of the triangles'
-        own normals (b − a) × (c − a) for open meshes."""
+        (orientation found from its signed volume), ``"front"``/``"back"`` of the triangles'
+        own normals (b − a) × (c − a) for open meshes, or ``"both"`` for a thin sheet with fluid
+        on both sides."""
         if self.dim != 3:
             raise ValueError("add_mesh_wall is for 3D scenes; use add_polyline_wall in 2D")
         if triangles is None:
@@ -163,7 +168,7 @@ class Scene:
         t = np.ascontiguousarray(triangles, dtype=np.int64)
         if t.ndim != 2 or t.shape[1] != 3:
             raise ValueError(f"triangles must have shape (m, 3), got {t.shape}")
-        choice("fluid", fluid, {"inside", "outside", "front", "back"})
+        choice("fluid", fluid, {"inside", "outside", "front", "back", "both"})
         pos, nor, size = _core.mesh_elements(v, t, self.dx)
         if fluid in ("inside", "outside"):
             volume = _core.mesh_signed_volume(v, t)
@@ -173,7 +178,7 @@ class Scene:
             flip = outward if fluid == "inside" else not outward
         else:
             flip = fluid == "back"
-        return self.add_wall_elements(pos, -nor if flip else nor, size, name)
+        return self.add_wall_elements(pos, -nor if flip else nor, size, name, fluid == "both")
 
     # ----------------------------------------------------------------- fluid
     def fill_box(self, lower, upper, transport: str = "lagrangian") -> int:

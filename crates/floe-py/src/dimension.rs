@@ -134,13 +134,16 @@ macro_rules! dimension_bindings {
                     self.builder()?.add_box_walls(lo, hi, open_top).map_err(PyValueError::new_err)
                 }
 
-                /// Adds a wall from element arrays (positions, normals into the fluid, sizes).
+                /// Adds a wall from element arrays (positions, normals into the fluid, sizes);
+                /// `two_sided` for a thin plate with fluid on both sides.
+                #[pyo3(signature = (name, positions, normals, sizes, two_sided = false))]
                 fn add_wall_elements(
                     &mut self,
                     name: &str,
                     positions: PyReadonlyArray2<'_, f64>,
                     normals: PyReadonlyArray2<'_, f64>,
                     sizes: PyReadonlyArray1<'_, f64>,
+                    two_sided: bool,
                 ) -> PyResult<usize> {
                     let p = rows("positions", &positions, DIM)?;
                     let n = rows("normals", &normals, DIM)?;
@@ -156,6 +159,7 @@ macro_rules! dimension_bindings {
                         }
                         e.push(vector_from_slice(&p[k]), normal, s[k], 0);
                     }
+                    e.set_two_sided(two_sided);
                     self.builder()?.add_wall(name, e).map_err(PyValueError::new_err)
                 }
 

@@ -18,6 +18,9 @@ pub struct Elements {
     pub velocity: Vec<Vector>,
     /// Owner (wall number) of every element.
     pub wall: Vec<u32>,
+    /// Two-sided elements (a thin plate with fluid on both sides) act on a particle behind
+    /// them with their normal turned around.
+    pub two_sided: Vec<bool>,
 }
 
 impl Elements {
@@ -38,6 +41,24 @@ impl Elements {
         self.size.push(size);
         self.velocity.push(Vector::zeros());
         self.wall.push(wall);
+        self.two_sided.push(false);
+    }
+
+    /// The normal of element k as seen from `x`: `n_k`, or `−n_k` for a two-sided element when
+    /// x lies behind it.
+    #[inline]
+    pub fn facing_normal(&self, k: usize, x: &Vector) -> Vector {
+        let n = self.normal[k];
+        if self.two_sided[k] && (x - self.position[k]).dot(&n) < 0.0 {
+            -n
+        } else {
+            n
+        }
+    }
+
+    /// Makes every element two-sided (or one-sided again).
+    pub fn set_two_sided(&mut self, two_sided: bool) {
+        self.two_sided.iter_mut().for_each(|t| *t = two_sided);
     }
 
     /// Moves every element of `other` into `self`, assigning them to wall `wall`.
@@ -48,6 +69,7 @@ impl Elements {
         self.size.extend(other.size);
         self.velocity.extend(other.velocity);
         self.wall.extend(std::iter::repeat_n(wall, n));
+        self.two_sided.extend(other.two_sided);
     }
 
     /// Turns every normal around (the fluid is on the other side).

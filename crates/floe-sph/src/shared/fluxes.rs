@@ -143,7 +143,8 @@ impl FluxContext<'_> {
     #[inline]
     pub fn wall_star_pressure(&self, a: usize, k: usize, elements: &Elements) -> f64 {
         let (rho, u) = self.extrapolate(a, &elements.position[k]);
-        let e = -elements.normal[k];
+        let normal = elements.facing_normal(k, &self.particles.position[a]);
+        let e = -normal;
         let un = u.dot(&e);
         let wall_un = elements.velocity[k].dot(&e);
         let left = Side::new(rho, un, self.eos);
@@ -156,8 +157,8 @@ impl FluxContext<'_> {
         // within the range of its plane (or slightly through it): never for a particle beside
         // another face of a convex body, which lies "behind" this face's plane.
         let rel = self.particles.position[a] - elements.position[k];
-        let d = rel.dot(&elements.normal[k]);
-        let lateral = (rel - elements.normal[k] * d).norm();
+        let d = rel.dot(&normal);
+        let lateral = (rel - normal * d).norm();
         let half_extent = if DIM == 2 { 0.5 * elements.size[k] } else { 0.5 * std::f64::consts::SQRT_2 * elements.size[k].sqrt() };
         if d.abs() < self.wall_contact_range && lateral <= half_extent * (1.0 + 1e-9) {
             let t = 1.0 - d / self.wall_contact_range;

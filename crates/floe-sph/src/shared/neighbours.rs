@@ -97,8 +97,8 @@ impl CellGrid {
         let mut lo = [0isize; DIM];
         let mut hi = [0isize; DIM];
         for i in 0..DIM {
-            lo[i] = (c[i] - 1).max(0);
-            hi[i] = (c[i] + 1).min(self.dims[i] as isize - 1);
+            lo[i] = c[i].saturating_sub(1).max(0);
+            hi[i] = c[i].saturating_add(1).min(self.dims[i] as isize - 1);
             if lo[i] > hi[i] {
                 return;
             }

@@ -125,7 +125,9 @@ impl FluidSolver {
                         for &e in wall_pairs.of(a) {
                             let e = e as usize;
                             if consistent {
-                                let (p, n, s) = (&elements.position[e], &elements.normal[e], elements.size[e]);
+                                let n = elements.facing_normal(e, &xa);
+                                let (p, s) = (&elements.position[e], elements.size[e]);
+                                let n = &n;
                                 let (mu, grad) = wall_terms(&this.kernel, &xa, p, n, s);
                                 cut += mu;
                                 factor[k] = grad;
@@ -162,7 +164,8 @@ impl FluidSolver {
     /// `s_k W_ak n_k` (conservative walls, eq. 3.70).
     #[inline]
     fn wall_factor(&self, xa: &Vector, k: usize, elements: &Elements) -> Vector {
-        let (p, n, s) = (&elements.position[k], &elements.normal[k], elements.size[k]);
+        let n = elements.facing_normal(k, xa);
+        let (p, n, s) = (&elements.position[k], &n, elements.size[k]);
         match self.config.walls {
             WallTreatment::Consistent => wall_gradient(&self.kernel, xa, p, n, s),
             WallTreatment::Conservative => n * (s * self.kernel.value((xa - p).norm())),
