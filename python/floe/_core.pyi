@@ -1,0 +1,111 @@
+"""Type stubs of the compiled module (use the wrappers in floe.scene and floe.simulation)."""
+
+import numpy as np
+import numpy.typing as npt
+
+__version__: str
+
+class SimulationError(RuntimeError): ...
+
+class _Scene:
+    def __init__(self, dx: float) -> None: ...
+    def configure(
+        self,
+        *,
+        h_factor: float,
+        kernel: str,
+        c0: float | None,
+        rho0: float,
+        gamma: float,
+        order: int,
+        limiter: str,
+        gradient: str,
+        riemann: str,
+        cfl: float,
+        gravity: list[float],
+        threads: int,
+        domain: tuple[list[float], list[float]] | None,
+        wall_reconstruction: float = 0.5,
+        wall_contact: float = 0.02,
+        walls: str = "consistent",
+        gamma_floor: float = 0.6,
+    ) -> None: ...
+    def add_box_walls(self, lower: list[float], upper: list[float], open_top: bool) -> int: ...
+    def add_wall_elements(
+        self,
+        name: str,
+        positions: npt.NDArray[np.float64],
+        normals: npt.NDArray[np.float64],
+        sizes: npt.NDArray[np.float64],
+        two_sided: bool = False,
+    ) -> int: ...
+    def fill_box(self, lower: list[float], upper: list[float], transport_law: str) -> int: ...
+    def add_fluid(
+        self,
+        points: npt.NDArray[np.float64],
+        transport_law: str,
+        velocities: npt.NDArray[np.float64] | None = None,
+    ) -> int: ...
+    def particle_count(self) -> int: ...
+
+class _Simulation:
+    dim: int
+    time: float
+    step_count: int
+    last_dt: float
+    threads: int
+    n_particles: int
+    c0: float
+    h: float
+    rhs_evaluations: int
+    pair_evaluations: int
+    bytes_per_particle: float
+    domain: tuple[list[float], list[float]] | None
+    positions: npt.NDArray[np.float64]
+    velocities: npt.NDArray[np.float64]
+    density: npt.NDArray[np.float64]
+    pressure: npt.NDArray[np.float64]
+    mass: npt.NDArray[np.float64]
+    volume: npt.NDArray[np.float64]
+    ids: npt.NDArray[np.uint32]
+    element_positions: npt.NDArray[np.float64]
+    element_normals: npt.NDArray[np.float64]
+    element_sizes: npt.NDArray[np.float64]
+    element_walls: npt.NDArray[np.uint32]
+    wall_names: list[str]
+    def total_mass(self) -> float: ...
+    def total_momentum(self) -> list[float]: ...
+    def advance(self, t_end: float) -> None: ...
+    def steps(self, n: int) -> None: ...
+    def relax(self, duration: float, tau: float) -> None: ...
+    def element_pressures(self) -> npt.NDArray[np.float64]: ...
+    def wall_loads(
+        self, reference: list[float]
+    ) -> tuple[npt.NDArray[np.float64], npt.NDArray[np.float64]]: ...
+    def derivatives(
+        self,
+    ) -> tuple[
+        npt.NDArray[np.float64],
+        npt.NDArray[np.float64],
+        npt.NDArray[np.float64],
+        npt.NDArray[np.float64],
+    ]: ...
+
+class Scene2D(_Scene):
+    def build(self) -> Simulation2D: ...
+
+class Scene3D(_Scene):
+    def build(self) -> Simulation3D: ...
+
+class Simulation2D(_Simulation): ...
+class Simulation3D(_Simulation): ...
+
+def polyline_elements(
+    points: npt.NDArray[np.float64], closed: bool, spacing: float
+) -> tuple[npt.NDArray[np.float64], npt.NDArray[np.float64], npt.NDArray[np.float64]]: ...
+def mesh_elements(
+    vertices: npt.NDArray[np.float64], triangles: npt.NDArray[np.int64], spacing: float
+) -> tuple[npt.NDArray[np.float64], npt.NDArray[np.float64], npt.NDArray[np.float64]]: ...
+def mesh_signed_volume(
+    vertices: npt.NDArray[np.float64], triangles: npt.NDArray[np.int64]
+) -> float: ...
