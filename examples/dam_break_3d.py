@@ -43,9 +43,9 @@ from floe.demo import (
     TANK_LENGTH,
     G,
     front_position,
-    front_speed,
     print_summary,
     save_picture,
+    summarise,
     write_csv,
 )
 
@@ -105,27 +105,8 @@ def run(out_dir: str = "results", resolution: int = 10, order: int = 2, cfl: flo
                  f"3D dam break, slab |y − W/2| < Δx, t* = {sim.time / time_scale:.2f}, "
                  f"order {order}, H/dx = {height / spacing:.0f}", spacing)
 
-    hist = np.array(rows)
-    summary = {
-        "dim": 3,
-        "H": height,
-        "W": w,
-        "dx": spacing,
-        "particles": sim.n_particles,
-        "order": order,
-        "cfl": cfl,
-        "threads": sim.threads,
-        "t_end": sim.time,
-        "t_star_end": sim.time / time_scale,
-        "steps": sim.step_count,
-        "wall_s": wall,
-        "particle_updates_per_s": sim.n_particles * sim.step_count / wall if wall > 0 else None,
-        "final_front_over_H": float(hist[-1, 3]),
-        **front_speed(hist[:, 1], hist[:, 3], TANK_LENGTH - 0.5 * spacing / height),
-        "csv": csv_path,
-        "png": png_path,
-        "error": error,
-    }
+    summary = summarise(sim, rows, wall, dim=3, height=height, spacing=spacing, order=order, cfl=cfl,
+                        time_scale=time_scale, csv_path=csv_path, png_path=png_path, error=error, W=w)
     if not quiet:
         print_summary(summary)
     return summary

@@ -174,10 +174,22 @@ def run(out_dir: str = "results", resolution: int = 25, order: int = 2, cfl: flo
                  f"2D dam break, t* = {sim.time / time_scale:.2f}, order {order}, "
                  f"H/dx = {height / spacing:.0f}", spacing)
 
+    summary = summarise(sim, rows, wall, dim=2, height=height, spacing=spacing, order=order, cfl=cfl,
+                        time_scale=time_scale, csv_path=csv_path, png_path=png_path, error=error)
+    if not quiet:
+        print_summary(summary)
+    return summary
+
+
+def summarise(sim: floe.Simulation, rows: list, wall: float, *, dim: int, height: float, spacing: float,
+              order: int, cfl: float, time_scale: float, csv_path: str, png_path: str, error,
+              **extra) -> dict:
+    """The summary of a dam-break run: its settings, cost, front history and outputs."""
     hist = np.array(rows)
-    summary = {
-        "dim": 2,
+    return {
+        "dim": dim,
         "H": height,
+        **extra,
         "dx": spacing,
         "particles": sim.n_particles,
         "order": order,
@@ -194,9 +206,6 @@ def run(out_dir: str = "results", resolution: int = 25, order: int = 2, cfl: flo
         "png": png_path,
         "error": error,
     }
-    if not quiet:
-        print_summary(summary)
-    return summary
 
 
 def print_summary(summary: dict) -> None:

@@ -54,29 +54,10 @@ fn triangle_solid_angle(x: &Vector, a: &Vector, b: &Vector, c: &Vector) -> f64 {
 /// `μ_ak = ∫ T(r) dΩ` over the solid angle of the element, written as
 /// `T(0) Ω_k − ∫_{S_k} (T(0) − T(r)) ((x_a − x)·n_k)/r³ dS`: the exact solid angle of the square
 /// carries the singular part, and the remaining integrand (≈ W(0)·d/3 near the wall) is smooth,
-/// so 4×4 points suffice at any distance.
+/// so few points suffice at any distance (see [`wall_terms`], which computes it with G_ak).
 #[inline]
 pub fn cut_fraction(kernel: &Kernel, xa: &Vector, p: &Vector, n: &Vector, size: f64) -> f64 {
-    let half = 0.5 * size.sqrt();
-    let d = (xa - p).dot(n);
-    if d.abs() >= kernel.support {
-        return 0.0;
-    }
-    let (u, v) = plane_basis(n);
-    let corners = [p - u * half - v * half, p + u * half - v * half, p + u * half + v * half, p - u * half + v * half];
-    let omega = triangle_solid_angle(xa, &corners[0], &corners[1], &corners[2])
-        + triangle_solid_angle(xa, &corners[0], &corners[2], &corners[3]);
-    let t0 = kernel.radial_tail(0.0);
-    let mut smooth = 0.0;
-    for_each_point(p, n, size, xa, |x, w| {
-        let r = xa - x;
-        let r2 = r.norm_squared();
-        if r2 > 0.0 {
-            let rr = r2.sqrt();
-            smooth += w * (t0 - kernel.radial_tail(rr)) * r.dot(n) / (r2 * rr);
-        }
-    });
-    t0 * omega - smooth
+    wall_terms(kernel, xa, p, n, size).0
 }
 
 /// `(μ_ak, G_ak)` together, sharing the quadrature points (see [`cut_fraction`] and
