@@ -29,11 +29,9 @@ The plotting and front helpers come from ``floe.demo`` (the 2D dam break).
 
 from __future__ import annotations
 
-import argparse
 import math
 import os
 import sys
-import time
 
 import numpy as np
 
@@ -42,10 +40,12 @@ from floe.demo import (
     TANK_HEIGHT,
     TANK_LENGTH,
     G,
-    front_position,
+    argument_parser,
+    finish,
     print_summary,
     save_picture,
     summarise,
+    track_front,
     write_csv,
 )
 
@@ -72,27 +72,11 @@ def run(out_dir: str = "results", resolution: int = 10, order: int = 2, cfl: flo
     scene.fill_box([0.0, 0.0, 0.0], [2.0 * height, w, height])
     sim = scene.build()
 
-    rows: list[tuple[float, float, float, float]] = []
-
-    def record(s: floe.Simulation) -> None:
-        front = front_position(s.positions, spacing)
-        rows.append((s.time, s.time / time_scale, front, front / height))
-        if not quiet and len(rows) % max(1, samples // 10) == 0:
-            print(f"  t* = {s.time / time_scale:5.2f}  front/H = {front / height:6.3f}  "
-                  f"steps = {s.step_count}", flush=True)
-
     if not quiet:
         print(f"3D dam break: H = {height} m, W = {w} m, dx = {spacing:.4g} m, "
               f"{sim.n_particles} particles, order {order}, c0 = {sim.c0:.2f} m/s, "
               f"{sim.threads} threads", flush=True)
-    record(sim)
-    error = None
-    start = time.perf_counter()
-    try:
-        sim.run(until * time_scale, output_interval=until * time_scale / samples, callback=record)
-    except floe.SimulationError as e:
-        error = str(e)
-    wall = time.perf_counter() - start
+    rows, wall, error = track_front(sim, height, spacing, until, samples, quiet)
 
     csv_path = os.path.join(out_dir, "dam_break_3d_front.csv")
     png_path = os.path.join(out_dir, "dam_break_3d_final.png")
@@ -114,25 +98,12 @@ def run(out_dir: str = "results", resolution: int = 10, order: int = 2, cfl: flo
 
 def main(argv: list[str] | None = None) -> int:
     """Command-line entry point."""
-    p = argparse.ArgumentParser(description=__doc__.splitlines()[0])
-    p.add_argument("--out", default="results", help="output folder (default results/)")
-    p.add_argument("--height", type=float, default=0.5, help="column height H [m] (default 0.5)")
+    p = argument_parser(__doc__.splitlines()[0], 10)
     p.add_argument("--width", type=float, default=None, help="tank width W [m] (default H)")
-    p.add_argument("--resolution", type=int, default=10, help="particles over H (default 10)")
-    p.add_argument("--dx", type=float, default=None, help="particle spacing [m] (overrides "
-                   "--resolution)")
-    p.add_argument("--order", type=int, choices=(1, 2), default=2, help="spatial order")
-    p.add_argument("--cfl", type=float, default=0.5, help="CFL number (default 0.5)")
-    p.add_argument("--until", type=float, default=6.0,
-                   help="end time t·sqrt(g/H) (default 6)")
-    p.add_argument("--threads", type=int, default=0, help="worker threads (0: one per core)")
-    p.add_argument("--quiet", action="store_true", help="no progress output")
     args = p.parse_args(argv)
     summary = run(args.out, args.resolution, args.order, args.cfl, args.until, args.quiet,
                   height=args.height, width=args.width, dx=args.dx, threads=args.threads)
-    if args.quiet:
-        print_summary(summary)
-    return 1 if summary["error"] else 0
+    return finish(summary, args.quiet)
 
 
 if __name__ == "__main__":

@@ -145,26 +145,10 @@ def run(out_dir: str = "results", resolution: int = 25, order: int = 2, cfl: flo
     scene.fill_box([0.0, 0.0], [2.0 * height, height])
     sim = scene.build()
 
-    rows: list[tuple[float, float, float, float]] = []
-
-    def record(s: floe.Simulation) -> None:
-        front = front_position(s.positions, spacing)
-        rows.append((s.time, s.time / time_scale, front, front / height))
-        if not quiet and len(rows) % max(1, samples // 10) == 0:
-            print(f"  t* = {s.time / time_scale:5.2f}  front/H = {front / height:6.3f}  "
-                  f"steps = {s.step_count}", flush=True)
-
     if not quiet:
         print(f"2D dam break: H = {height} m, dx = {spacing:.4g} m, {sim.n_particles} particles, "
               f"order {order}, c0 = {sim.c0:.2f} m/s, {sim.threads} threads", flush=True)
-    record(sim)
-    error = None
-    start = time.perf_counter()
-    try:
-        sim.run(until * time_scale, output_interval=until * time_scale / samples, callback=record)
-    except floe.SimulationError as e:
-        error = str(e)
-    wall = time.perf_counter() - start
+    rows, wall, error = track_front(sim, height, spacing, until, samples, quiet)
 
     csv_path = os.path.join(out_dir, "dam_break_2d_front.csv")
     png_path = os.path.join(out_dir, "dam_break_2d_final.png")
@@ -179,6 +163,31 @@ def run(out_dir: str = "results", resolution: int = 25, order: int = 2, cfl: flo
     if not quiet:
         print_summary(summary)
     return summary
+
+
+def track_front(sim: floe.Simulation, height: float, spacing: float, until: float, samples: int,
+                quiet: bool) -> tuple[list[tuple[float, float, float, float]], float, str | None]:
+    """Runs a dam break to ``until`` (in t·sqrt(g/H)) with ``samples`` outputs, recording
+    (t, t*, front, front/H) at each; returns the rows, the wall time and the error message
+    of a failed run (None when it finished)."""
+    time_scale = math.sqrt(height / G)
+    rows: list[tuple[float, float, float, float]] = []
+
+    def record(s: floe.Simulation) -> None:
+        front = front_position(s.positions, spacing)
+        rows.append((s.time, s.time / time_scale, front, front / height))
+        if not quiet and len(rows) % max(1, samples // 10) == 0:
+            print(f"  t* = {s.time / time_scale:5.2f}  front/H = {front / height:6.3f}  "
+                  f"steps = {s.step_count}", flush=True)
+
+    record(sim)
+    error = None
+    start = time.perf_counter()
+    try:
+        sim.run(until * time_scale, output_interval=until * time_scale / samples, callback=record)
+    except floe.SimulationError as e:
+        error = str(e)
+    return rows, time.perf_counter() - start, error
 
 
 def summarise(sim: floe.Simulation, rows: list, wall: float, *, dim: int, height: float, spacing: float,
@@ -215,13 +224,13 @@ def print_summary(summary: dict) -> None:
         print(f"  {k}: {v:.4g}" if isinstance(v, float) else f"  {k}: {v}")
 
 
-def main(argv: list[str] | None = None) -> int:
-    """Command-line entry point."""
-    p = argparse.ArgumentParser(description=__doc__.splitlines()[0])
+def argument_parser(description: str, default_resolution: int) -> argparse.ArgumentParser:
+    """The command-line options shared by the dam-break scripts."""
+    p = argparse.ArgumentParser(description=description)
     p.add_argument("--out", default="results", help="output folder (default results/)")
     p.add_argument("--height", type=float, default=0.5, help="column height H [m] (default 0.5)")
-    p.add_argument("--resolution", type=int, default=25,
-                   help="particles over H (default 25)")
+    p.add_argument("--resolution", type=int, default=default_resolution,
+                   help=f"particles over H (default {default_resolution})")
     p.add_argument("--dx", type=float, default=None, help="particle spacing [m] (overrides "
                    "--resolution)")
     p.add_argument("--order", type=int, choices=(1, 2), default=2, help="spatial order")
@@ -230,12 +239,22 @@ def main(argv: list[str] | None = None) -> int:
                    help="end time t·sqrt(g/H) (default 6)")
     p.add_argument("--threads", type=int, default=0, help="worker threads (0: one per core)")
     p.add_argument("--quiet", action="store_true", help="no progress output")
-    args = p.parse_args(argv)
-    summary = run(args.out, args.resolution, args.order, args.cfl, args.until, args.quiet,
-                  height=args.height, dx=args.dx, threads=args.threads)
-    if args.quiet:
+    return p
+
+
+def finish(summary: dict, quiet: bool) -> int:
+    """Prints a quiet run's summary; the exit status (1 when the run failed)."""
+    if quiet:
         print_summary(summary)
     return 1 if summary["error"] else 0
+
+
+def main(argv: list[str] | None = None) -> int:
+    """Command-line entry point."""
+    args = argument_parser(__doc__.splitlines()[0], 25).parse_args(argv)
+    summary = run(args.out, args.resolution, args.order, args.cfl, args.until, args.quiet,
+                  height=args.height, dx=args.dx, threads=args.threads)
+    return finish(summary, args.quiet)
 
 
 if __name__ == "__main__":
