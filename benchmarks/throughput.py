@@ -19,6 +19,8 @@ the rows with the machine's description.
     python benchmarks/throughput.py                 # full sizes, 1 and 2 threads, orders 1, 2
     python benchmarks/throughput.py --quick         # small sizes, a few steps (smoke test)
     python benchmarks/throughput.py --threads 2 --orders 2 --steps 20 --json out.json
+    python benchmarks/throughput.py --cases 2d,3d,tank2d,tank3d --walls consistent,conservative \
+        --orders 2 --threads 2
 """
 
 from __future__ import annotations
@@ -42,14 +44,22 @@ TANK_LENGTH = 5.366
 SPACING = {
     "2d": {"full": 0.007, "quick": 0.02},
     "3d": {"full": 1.0 / 37.0, "quick": 1.0 / 12.0},
+    # Hydrostatic tanks (the issue's sizes): 1 m of water at H/50 in 2D, a 0.5 m cube at H/20.
+    "tank2d": {"full": 0.02, "quick": 0.05},
+    "tank3d": {"full": 0.025, "quick": 0.05},
 }
 
 
-def dam_break(case: str, dx: float, order: int, threads: int) -> floe.Simulation:
-    """The dam-break scene of ``case`` ("2d" or "3d") at spacing ``dx``, built."""
-    dim = 2 if case == "2d" else 3
-    scene = floe.Scene(dim, dx, order=order, threads=threads)
-    if dim == 2:
+def dam_break(case: str, dx: float, order: int, threads: int, walls: str = "consistent") -> floe.Simulation:
+    """The scene of ``case`` ("2d"/"3d" dam break, "tank2d"/"tank3d" still water) at spacing
+    ``dx``, built."""
+    dim = 3 if case.endswith("3d") else 2
+    scene = floe.Scene(dim, dx, order=order, threads=threads, walls=walls)
+    if case.startswith("tank"):
+        depth = 1.0 if dim == 2 else 0.5
+        scene.add_box_walls([0.0] * dim, [depth] * (dim - 1) + [1.3 * depth])
+        scene.fill_box([0.0] * dim, [depth] * dim)
+    elif dim == 2:
         scene.add_box_walls([0.0, 0.0], [TANK_LENGTH * H, 2.0 * H])
         scene.fill_box([0.0, 0.0], [2.0 * H, H])
     else:
@@ -58,9 +68,10 @@ def dam_break(case: str, dx: float, order: int, threads: int) -> floe.Simulation
     return scene.build()
 
 
-def measure(case: str, dx: float, order: int, threads: int, steps: int, warmup: int) -> dict:
+def measure(case: str, dx: float, order: int, threads: int, steps: int, warmup: int,
+            walls: str = "consistent") -> dict:
     """Builds the case, takes ``warmup`` steps, then times ``steps`` steps."""
-    sim = dam_break(case, dx, order, threads)
+    sim = dam_break(case, dx, order, threads, walls)
     sim.steps(warmup)
     pairs0, rhs0 = sim.pair_evaluations, sim.rhs_evaluations
     start = time.perf_counter()
@@ -71,6 +82,7 @@ def measure(case: str, dx: float, order: int, threads: int, steps: int, warmup: 
     n = sim.n_particles
     return {
         "case": case,
+        "walls": walls,
         "dim": sim.dim,
         "dx": dx,
         "particles": n,
@@ -91,13 +103,13 @@ def measure(case: str, dx: float, order: int, threads: int, steps: int, warmup: 
 def markdown(rows: list[dict]) -> str:
     """The rows as a markdown table."""
     head = (
-        "| case | particles | order | threads | steps | s/step | particle updates/s "
+        "| case | walls | particles | order | threads | steps | s/step | particle updates/s "
         "| pair evaluations/s | pairs/particle/RHS | bytes/particle |"
     )
     lines = [head, "|" + "---|" * (head.count("|") - 1)]
     for r in rows:
         lines.append(
-            f"| {r['case']} | {r['particles']} | {r['order']} | {r['threads']} | {r['steps']} "
+            f"| {r['case']} | {r['walls']} | {r['particles']} | {r['order']} | {r['threads']} | {r['steps']} "
             f"| {r['s_per_step']:.4f} | {r['particle_updates_per_s']:.3e} "
             f"| {r['pair_evaluations_per_s']:.3e} | {r['pairs_per_particle_per_rhs']:.1f} "
             f"| {r['bytes_per_particle']:.0f} |"
@@ -122,7 +134,10 @@ def main(argv: list[str] | None = None) -> int:
                    help="thread counts, comma-separated (default 1,2)")
     p.add_argument("--orders", type=int_list, default=[1, 2],
                    help="spatial orders, comma-separated (default 1,2)")
-    p.add_argument("--cases", default="2d,3d", help="cases, comma-separated (default 2d,3d)")
+    p.add_argument("--cases", default="2d,3d",
+                   help="cases among 2d, 3d (dam breaks), tank2d, tank3d, comma-separated (default 2d,3d)")
+    p.add_argument("--walls", default="consistent",
+                   help="wall treatments, comma-separated: consistent, conservative (default consistent)")
     p.add_argument("--steps", type=int, default=None,
                    help="timed steps per run (default 10, --quick 3)")
     p.add_argument("--warmup", type=int, default=None,
@@ -144,14 +159,18 @@ def main(argv: list[str] | None = None) -> int:
     if any(t < 1 for t in args.threads):
         p.error("--threads must be positive")
 
+    walls = [w.strip() for w in args.walls.split(",") if w.strip()]
+    if any(w not in ("consistent", "conservative") for w in walls):
+        p.error("--walls must be consistent and/or conservative")
     rows = []
     for case in cases:
-        for order in args.orders:
-            for threads in args.threads:
-                row = measure(case, SPACING[case][size], order, threads, steps, warmup)
-                rows.append(row)
-                print(f"{case} order {order} threads {threads}: {row['particles']} particles, "
-                      f"{row['s_per_step']:.4f} s/step", file=sys.stderr, flush=True)
+        for wall in walls:
+            for order in args.orders:
+                for threads in args.threads:
+                    row = measure(case, SPACING[case][size], order, threads, steps, warmup, wall)
+                    rows.append(row)
+                    print(f"{case} {wall} order {order} threads {threads}: {row['particles']} particles, "
+                          f"{row['s_per_step']:.4f} s/step", file=sys.stderr, flush=True)
     print(markdown(rows))
     if args.json:
         info = {
