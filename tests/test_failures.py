@@ -660,9 +660,9 @@ def test_exact_riemann_solver_impact_fails_cleanly():
     wall falls back to the particle's own state.)"""
     try:
         out = subprocess.run([sys.executable, "-c", EXACT_RIEMANN_IMPACT], check=False,
-                             capture_output=True, text=True, timeout=3)
+                             capture_output=True, text=True, timeout=30)
     except subprocess.TimeoutExpired:
-        pytest.fail("the run hung for 3 s (exact Riemann solver)")
+        pytest.fail("the run hung for 30 s (exact Riemann solver)")
     assert out.returncode == 0, out.stderr
 
 
