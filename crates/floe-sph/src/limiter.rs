@@ -4,7 +4,8 @@ use crate::config::Limiter;
 
 impl Limiter {
     /// Limited slope from the particle's own extrapolated change `own` and the pair difference
-    /// `pair`: zero where they disagree in sign, otherwise no larger than either.
+    /// `pair`: zero where they disagree in sign; otherwise the smaller in magnitude (minmod) or
+    /// their harmonic mean `2 own·pair/(own + pair)` (van Leer, at most twice the smaller).
     #[inline]
     pub fn apply(self, own: f64, pair: f64) -> f64 {
         match self {

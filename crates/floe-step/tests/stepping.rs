@@ -17,7 +17,8 @@ macro_rules! stepping_tests {
                 scene.c0 = Some(20.0);
                 let n = if DIM == 2 { 8 } else { 4 };
                 let points =
-                    floe_step::$d::fill::lattice_in_box(&Vector::zeros(), &Vector::from_element(n as f64 * dx), dx);
+                    floe_step::$d::fill::lattice_in_box(&Vector::zeros(), &Vector::from_element(n as f64 * dx), dx)
+                        .unwrap();
                 let velocities: Vec<Vector> =
                     points.iter().map(|p| Vector::from_fn(|i, _| (p[(i + 1) % DIM] - 0.2) * 3.0)).collect();
                 scene.add_moving_fluid(&points, Some(&velocities), Transport::Lagrangian).unwrap();

@@ -138,7 +138,8 @@ impl FluxContext<'_> {
     /// Star pressure of the wall partial Riemann problem between particle a and element k
     /// (METHOD-NOTES §6): along `e = −n_k`, the right state is a's mirror image in the moving
     /// wall (normal speed `2 u_k·e − u_a·e`); linearised, `P* = P_a + Z_a (u_a − u_k)·e`.
-    /// a's state is reconstructed to p_k at second order. Within 0.2h of the element's plane a
+    /// At second order a's state is reconstructed the fraction `wall_reconstruction` of the way
+    /// to p_k (½ by default; 1 is §6 as written). Within 0.2h of the element's plane a
     /// contact pressure is added (see `FluidConfig::wall_contact`).
     #[inline]
     pub fn wall_star_pressure(&self, a: usize, k: usize, elements: &Elements) -> f64 {

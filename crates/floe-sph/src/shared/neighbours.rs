@@ -158,7 +158,10 @@ impl NeighbourList {
         let scan = |a: usize, f: &mut dyn FnMut(u32)| {
             let xa = queries[a];
             grid.for_each_candidate(&xa, |j| {
-                if (skip_self && j as usize == a) || (points[j as usize] - xa).norm_squared() >= r2 {
+                // NaN distances are rejected too, so lists stay symmetric when a state has gone
+                // bad (the step check reports it).
+                let d2 = (points[j as usize] - xa).norm_squared();
+                if (skip_self && j as usize == a) || d2.is_nan() || d2 >= r2 {
                     return;
                 }
                 f(j);

@@ -23,6 +23,8 @@ pub struct RhsSummary {
     /// max_a |d(mu)_a/dt| / m_a (gravity included) and the particle index; +∞ when some
     /// particle's rate is not finite.
     pub max_acceleration: (f64, usize),
+    /// Pairs closer than 2h whose flux was computed (each counted once).
+    pub interacting_pairs: usize,
 }
 
 /// The fluid scheme with its settings and its per-stage work arrays.
@@ -172,7 +174,8 @@ impl FluidSolver {
         }
     }
 
-    /// `1/γ̂_a` with `γ̂_a = max(γ_a, floor)` (1 for the conservative walls).
+    /// `1/γ̂_a` with `γ̂_a = min(max(γ_a, floor), 1)` (1 for the conservative walls; γ can exceed 1
+    /// for a particle behind a one-sided element, which must not weaken its pressure terms).
     #[inline]
     fn inverse_fraction(&self, a: usize) -> f64 {
         1.0 / self.gamma[a].max(self.config.gamma_floor).min(1.0)
@@ -216,24 +219,27 @@ impl FluidSolver {
         pair_mass.resize(np, 0.0);
         pair_momentum.resize(np, Vector::zeros());
         pair_divergence.resize(np, 0.0);
+        let interacting: usize;
         {
             let this = &*self;
             let ctx = this.context(particles);
             let prims = &this.prims;
             // Pass 1: the flux of every pair (a, b > a), once.
             let offsets = &numbering.first_pair;
-            split_by_offsets(&mut pair_mass, offsets)
+            interacting = split_by_offsets(&mut pair_mass, offsets)
                 .into_par_iter()
                 .zip(split_by_offsets(&mut pair_momentum, offsets))
                 .zip(split_by_offsets(&mut pair_divergence, offsets))
-                .for_each(|(((start, end, mass), (_, _, momentum)), (_, _, divergence))| {
+                .map(|(((start, end, mass), (_, _, momentum)), (_, _, divergence))| {
                     let mut k = 0;
+                    let mut count = 0;
                     for a in start..end {
                         let upper = &pairs.of(a)[numbering.first_upper[a] as usize..];
                         for &b in upper {
                             let b = b as usize;
                             match ctx.pair(a, b) {
                                 Some(flux) => {
+                                    count += 1;
                                     mass[k] = flux.mass;
                                     momentum[k] = flux.momentum;
                                     divergence[k] = (prims.transport[b] - prims.transport[a]).dot(&flux.grad);
@@ -247,7 +253,9 @@ impl FluidSolver {
                             k += 1;
                         }
                     }
-                });
+                    count
+                })
+                .sum();
         }
         {
             let this = &*self;
@@ -326,7 +334,7 @@ impl FluidSolver {
         );
         let max_acceleration =
             max_with_index(out.momentum.par_iter().zip(particles.mass.par_iter()).map(|(f, m)| f.norm() / m));
-        RhsSummary { max_signal_speed, max_acceleration }
+        RhsSummary { max_signal_speed, max_acceleration, interacting_pairs: interacting }
     }
 
     /// The momentum rate
@@ -359,16 +367,6 @@ impl FluidSolver {
                 }
                 load
             })
-            .collect()
-    }
-
-    /// Pressure on every element, `P_k = L_k·n_k / s_k`; with the conservative walls this is
-    /// exactly `Σ_a ω_a 2 P*_ak W_ak` (3.73).
-    pub fn element_pressures(&self, particles: &Particles, elements: &Elements, element_pairs: &NeighbourList) -> Vec<f64> {
-        self.element_loads(particles, elements, element_pairs)
-            .iter()
-            .enumerate()
-            .map(|(k, l)| l.dot(&elements.normal[k]) / elements.size[k])
             .collect()
     }
 }

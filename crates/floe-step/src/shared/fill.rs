@@ -2,15 +2,28 @@
 
 use super::math::{Vector, DIM};
 
+/// Largest number of particles one fill may create.
+pub const MAX_FILL_PARTICLES: usize = 1 << 30;
+
 /// Centres of a lattice of spacing `dx` filling the box `lower`–`upper`: along each axis
-/// `round(L/dx)` particles at `lower + (i + ½) dx`, so the first layer sits ½Δx off the walls.
-pub fn lattice_in_box(lower: &Vector, upper: &Vector, dx: f64) -> Vec<Vector> {
+/// `floor(L/dx)` particles (to within 1e-6 of a spacing) at `lower + (i + ½) dx`, so every
+/// particle lies at least ½Δx inside the box (exactly ½Δx when L is a multiple of Δx).
+/// Errors when the lattice would exceed [`MAX_FILL_PARTICLES`].
+pub fn lattice_in_box(lower: &Vector, upper: &Vector, dx: f64) -> Result<Vec<Vector>, String> {
     let mut counts = [0usize; DIM];
+    let mut total = 1usize;
     for i in 0..DIM {
-        counts[i] = ((upper[i] - lower[i]) / dx).round().max(0.0) as usize;
+        let n = ((upper[i] - lower[i]) / dx + 1e-6).floor().max(0.0);
+        if n.is_nan() || n >= MAX_FILL_PARTICLES as f64 {
+            return Err(format!("the box spans {n} spacings along axis {i}: too many particles"));
+        }
+        counts[i] = n as usize;
+        total = total
+            .checked_mul(counts[i])
+            .filter(|&t| t <= MAX_FILL_PARTICLES)
+            .ok_or_else(|| format!("the box would hold more than {MAX_FILL_PARTICLES} particles at dx = {dx}"))?;
     }
-    let total: usize = counts.iter().product();
-    (0..total)
+    Ok((0..total)
         .map(|mut k| {
             let mut x = *lower;
             for i in 0..DIM {
@@ -19,7 +32,7 @@ pub fn lattice_in_box(lower: &Vector, upper: &Vector, dx: f64) -> Vec<Vector> {
             }
             x
         })
-        .collect()
+        .collect())
 }
 
 /// Hydrostatic pressure of the Tait fluid at depth `depth` below the free surface:

@@ -111,6 +111,9 @@ impl SceneBuilder {
                 return Err(format!("fluid point {k} is not finite: {:?}", p.as_slice()));
             }
         }
+        if self.particles.len() + points.len() > u32::MAX as usize / 2 {
+            return Err(format!("a scene holds at most {} particles", u32::MAX / 2));
+        }
         let volume = self.config.dx.powi(DIM as i32);
         let start = self.particles.len();
         for (k, p) in points.iter().enumerate() {
@@ -126,7 +129,7 @@ impl SceneBuilder {
     /// Fills the box `lower`–`upper` with a lattice of spacing Δx; returns how many particles.
     pub fn fill_box(&mut self, lower: Vector, upper: Vector, transport: Transport) -> Result<usize, String> {
         check_box("fluid box", &lower, &upper)?;
-        let points = lattice_in_box(&lower, &upper, self.config.dx);
+        let points = lattice_in_box(&lower, &upper, self.config.dx)?;
         if points.is_empty() {
             return Err(format!("fluid box {:?}–{:?} is thinner than one spacing dx = {}", lower.as_slice(), upper.as_slice(), self.config.dx));
         }

@@ -67,7 +67,8 @@ pub struct Simulation {
     pub rebuilds: u64,
     /// Right-hand-side evaluations so far (three per step).
     pub rhs_evaluations: u64,
-    /// Pair interactions visited so far, counted from both particles of a pair.
+    /// Pair interactions (pairs closer than 2h) computed so far, each counted twice (from both
+    /// particles, as a gather loop would), summed over right-hand-side evaluations.
     pub pair_evaluations: u64,
 }
 
@@ -169,7 +170,7 @@ impl Simulation {
         let summary =
             self.solver.rhs(state, &self.elements, &self.pairs, &self.numbering, &self.wall_pairs, &mut self.derivatives);
         self.rhs_evaluations += 1;
-        self.pair_evaluations += self.pairs.total() as u64;
+        self.pair_evaluations += 2 * summary.interacting_pairs as u64;
         summary
     }
 
@@ -235,12 +236,14 @@ impl Simulation {
         s1.combine(0.0, &self.particles, 1.0, &self.particles, dt, &self.derivatives);
         let _ = s2;
         self.refresh_lists_for(0);
-        self.evaluate(Some(0));
+        let stage = self.evaluate(Some(0));
+        self.check_stage(&stage)?;
         // U2 = ¾ Un + ¼ (U1 + Δt L(U1))
         let [s1, s2] = &mut self.stage;
         s2.combine(0.75, &self.particles, 0.25, s1, dt, &self.derivatives);
         self.refresh_lists_for(1);
-        self.evaluate(Some(1));
+        let stage = self.evaluate(Some(1));
+        self.check_stage(&stage)?;
         // Un+1 = ⅓ Un + ⅔ (U2 + Δt L(U2)), written into stage 0.
         let [s1, s2] = &mut self.stage;
         s1.combine(1.0 / 3.0, &self.particles, 2.0 / 3.0, s2, dt, &self.derivatives);
@@ -253,6 +256,23 @@ impl Simulation {
         self.time += dt;
         self.last_dt = dt;
         Ok(dt)
+    }
+
+    /// Stops the step when a Runge–Kutta stage produced non-finite rates (the state before the
+    /// step is kept).
+    fn check_stage(&self, summary: &RhsSummary) -> Result<(), StepError> {
+        if summary.max_acceleration.0.is_finite() && summary.max_signal_speed.0.is_finite() {
+            return Ok(());
+        }
+        let a = if summary.max_acceleration.0.is_finite() { summary.max_signal_speed.1 } else { summary.max_acceleration.1 };
+        Err(self.failure(
+            FailureKind::NonFinite,
+            a,
+            format!(
+                "the rates of change are not finite in a Runge–Kutta stage (max acceleration {:e} m/s², max signal speed {:e} m/s)",
+                summary.max_acceleration.0, summary.max_signal_speed.0
+            ),
+        ))
     }
 
     /// Rebuilds the neighbour lists on stage state `s` if particles moved too far.
@@ -401,13 +421,16 @@ impl Simulation {
     pub fn bytes_per_particle(&self) -> f64 {
         let n = self.particles.len().max(1) as f64;
         let v = std::mem::size_of::<Vector>() as f64;
-        let state = 2.0 * v + 3.0 * 8.0 + 1.0 + 4.0; // x, mu, ω, m, origin copy, transport, id
+        let state = 2.0 * v + 2.0 * 8.0 + 1.0 + 4.0; // x, mu, ω, m, transport, id
         let derivs = 2.0 * v + 16.0;
         let prims = 2.0 * v + 24.0;
         let grads = v + (DIM * DIM * 8) as f64;
+        let wall_work = v + 16.0; // pair force, γ, Σ|G|
         let per_pair = (16 + std::mem::size_of::<Vector>()) as f64; // stored pair fluxes
         let lists = (self.pairs.bytes() + self.numbering.bytes() + self.wall_pairs.bytes()) as f64 / n
-            + per_pair * self.numbering.pairs() as f64 / n;
-        3.0 * state + v + derivs + prims + grads + lists
+            + per_pair * self.numbering.pairs() as f64 / n
+            + v * self.wall_pairs.total() as f64 / n; // wall factors
+        // Three copies of the state (step start and two stages) and the list origins.
+        3.0 * state + v + derivs + prims + grads + wall_work + lists
     }
 }
