@@ -72,13 +72,6 @@ impl Elements {
         self.two_sided.extend(other.two_sided);
     }
 
-    /// Turns every normal around (the fluid is on the other side).
-    pub fn flip(&mut self) {
-        for n in &mut self.normal {
-            *n = -*n;
-        }
-    }
-
     /// Total measure Σ s_k.
     pub fn total_size(&self) -> f64 {
         self.size.iter().sum()

@@ -207,18 +207,7 @@ impl Simulation {
             s.clone_from(&self.particles);
         }
         let summary = self.evaluate(None);
-        if !summary.max_acceleration.0.is_finite() || !summary.max_signal_speed.0.is_finite() {
-            let (_, a) = summary.max_acceleration;
-            let a = if summary.max_acceleration.0.is_finite() { summary.max_signal_speed.1 } else { a };
-            return Err(self.failure(
-                FailureKind::NonFinite,
-                a,
-                format!(
-                    "the rates of change are not finite (max acceleration {:e} m/s², max signal speed {:e} m/s)",
-                    summary.max_acceleration.0, summary.max_signal_speed.0
-                ),
-            ));
-        }
+        self.check_rates(&summary, "at the step start")?;
         let (dt_limit, limiting) = self.time_step(&summary);
         if dt_limit.is_nan() || dt_limit < self.min_dt {
             return Err(self.failure(
@@ -237,13 +226,13 @@ impl Simulation {
         let _ = s2;
         self.refresh_lists_for(0);
         let stage = self.evaluate(Some(0));
-        self.check_stage(&stage)?;
+        self.check_rates(&stage, "in a Runge–Kutta stage")?;
         // U2 = ¾ Un + ¼ (U1 + Δt L(U1))
         let [s1, s2] = &mut self.stage;
         s2.combine(0.75, &self.particles, 0.25, s1, dt, &self.derivatives);
         self.refresh_lists_for(1);
         let stage = self.evaluate(Some(1));
-        self.check_stage(&stage)?;
+        self.check_rates(&stage, "in a Runge–Kutta stage")?;
         // Un+1 = ⅓ Un + ⅔ (U2 + Δt L(U2)), written into stage 0.
         let [s1, s2] = &mut self.stage;
         s1.combine(1.0 / 3.0, &self.particles, 2.0 / 3.0, s2, dt, &self.derivatives);
@@ -258,9 +247,9 @@ impl Simulation {
         Ok(dt)
     }
 
-    /// Stops the step when a Runge–Kutta stage produced non-finite rates (the state before the
-    /// step is kept).
-    fn check_stage(&self, summary: &RhsSummary) -> Result<(), StepError> {
+    /// Stops the step when a right-hand side (`when`: at the step start or in a stage) has
+    /// non-finite rates; the state before the step is kept.
+    fn check_rates(&self, summary: &RhsSummary, when: &str) -> Result<(), StepError> {
         if summary.max_acceleration.0.is_finite() && summary.max_signal_speed.0.is_finite() {
             return Ok(());
         }
@@ -269,7 +258,7 @@ impl Simulation {
             FailureKind::NonFinite,
             a,
             format!(
-                "the rates of change are not finite in a Runge–Kutta stage (max acceleration {:e} m/s², max signal speed {:e} m/s)",
+                "the rates of change are not finite {when} (max acceleration {:e} m/s², max signal speed {:e} m/s)",
                 summary.max_acceleration.0, summary.max_signal_speed.0
             ),
         ))
