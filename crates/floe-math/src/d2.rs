@@ -40,3 +40,117 @@ pub const ANGULAR_DIM: usize = 1;
 pub fn angular_components(w: &AngularVector) -> Vec<f64> {
     vec![*w]
 }
+
+/// Orientation of a rigid body: an angle about the normal to the plane, as a unit complex.
+pub type Rotation = nalgebra::UnitComplex<f64>;
+/// Angular inertia about the centre of mass (a scalar in 2D: the same in every frame).
+pub type AngularInertia = f64;
+
+/// Velocity `ω × r` of a point at lever arm `r` of a body turning at `ω` (scalar in 2D).
+#[inline]
+pub fn angular_cross(w: &AngularVector, r: &Vector) -> Vector {
+    Vector::new(-w * r.y, w * r.x)
+}
+
+/// World-frame inertia `R I Rᵀ` (4.15); a scalar in 2D does not change with orientation.
+#[inline]
+pub fn world_inertia(_rotation: &Rotation, local: &AngularInertia) -> AngularInertia {
+    *local
+}
+
+/// `I⁻¹ x` for an inertia `I` (scalar division in 2D); zero where `I` is not positive.
+#[inline]
+pub fn inertia_solve(inertia: &AngularInertia, x: &AngularVector) -> AngularVector {
+    if *inertia > 0.0 {
+        x / inertia
+    } else {
+        0.0
+    }
+}
+
+/// `I ω` for an inertia `I` and an angular velocity `ω`.
+#[inline]
+pub fn inertia_apply(inertia: &AngularInertia, w: &AngularVector) -> AngularVector {
+    inertia * w
+}
+
+/// Gyroscopic term `ω × (I ω)` of Euler's equations: zero in the plane.
+#[inline]
+pub fn gyroscopic(_inertia: &AngularInertia, _w: &AngularVector) -> AngularVector {
+    0.0
+}
+
+/// Dot product of two angular vectors.
+#[inline]
+pub fn angular_dot(a: &AngularVector, b: &AngularVector) -> f64 {
+    a * b
+}
+
+/// Orientation after turning at a constant `ω` for `dt` from `rotation`.
+#[inline]
+pub fn integrate_rotation(rotation: &Rotation, w: &AngularVector, dt: f64) -> Rotation {
+    Rotation::new(w * dt) * rotation
+}
+
+/// Weighted sum `a·ra + b·rb` of two orientations (used by the Runge–Kutta combinations),
+/// renormalised. In 2D the angles combine linearly, so this is exact.
+#[inline]
+pub fn combine_rotations(a: f64, ra: &Rotation, b: f64, rb: &Rotation) -> Rotation {
+    // Combine the angle of rb relative to ra, so that wrapping at ±π cannot bite.
+    let relative = (ra.inverse() * rb).angle();
+    Rotation::new(ra.angle() + b / (a + b) * relative)
+}
+
+/// `I⁻¹ x` with the locked rotation zeroed (the locked component neither turns nor takes torque).
+#[inline]
+pub fn inertia_solve_locked(
+    inertia: &AngularInertia,
+    x: &AngularVector,
+    locked: &[bool; ANGULAR_DIM],
+) -> AngularVector {
+    if locked[0] {
+        0.0
+    } else {
+        inertia_solve(inertia, x)
+    }
+}
+
+/// An angular vector with its locked components set to zero.
+#[inline]
+pub fn lock_angular(w: &AngularVector, locked: &[bool; ANGULAR_DIM]) -> AngularVector {
+    if locked[0] {
+        0.0
+    } else {
+        *w
+    }
+}
+
+/// The zero angular vector.
+#[inline]
+pub fn angular_zero() -> AngularVector {
+    0.0
+}
+
+/// The rotation vector (angle) of `r`: the `ω dt` that turns the identity into `r`.
+#[inline]
+pub fn rotation_log(r: &Rotation) -> AngularVector {
+    r.angle()
+}
+
+/// Finiteness of every component of a scalar, vector or angular vector.
+pub trait FiniteAll {
+    /// Whether every component is finite.
+    fn is_finite_all(&self) -> bool;
+}
+
+impl FiniteAll for f64 {
+    fn is_finite_all(&self) -> bool {
+        self.is_finite()
+    }
+}
+
+impl FiniteAll for Vector {
+    fn is_finite_all(&self) -> bool {
+        self.iter().all(|c| c.is_finite())
+    }
+}

@@ -40,3 +40,125 @@ pub const ANGULAR_DIM: usize = 3;
 pub fn angular_components(w: &AngularVector) -> Vec<f64> {
     w.as_slice().to_vec()
 }
+
+/// Orientation of a rigid body, as a unit quaternion.
+pub type Rotation = nalgebra::UnitQuaternion<f64>;
+/// Angular inertia tensor about the centre of mass.
+pub type AngularInertia = nalgebra::Matrix3<f64>;
+
+/// Velocity `ω × r` of a point at lever arm `r` of a body turning at `ω`.
+#[inline]
+pub fn angular_cross(w: &AngularVector, r: &Vector) -> Vector {
+    w.cross(r)
+}
+
+/// World-frame inertia `R I Rᵀ` (4.15).
+#[inline]
+pub fn world_inertia(rotation: &Rotation, local: &AngularInertia) -> AngularInertia {
+    let r = rotation.to_rotation_matrix();
+    r.matrix() * local * r.matrix().transpose()
+}
+
+/// `I⁻¹ x` for a symmetric positive inertia `I`; zero where `I` is singular.
+#[inline]
+pub fn inertia_solve(inertia: &AngularInertia, x: &AngularVector) -> AngularVector {
+    match inertia.cholesky() {
+        Some(c) => c.solve(x),
+        None => AngularVector::zeros(),
+    }
+}
+
+/// `I ω` for an inertia `I` and an angular velocity `ω`.
+#[inline]
+pub fn inertia_apply(inertia: &AngularInertia, w: &AngularVector) -> AngularVector {
+    inertia * w
+}
+
+/// Gyroscopic term `ω × (I ω)` of Euler's equations (4.8).
+#[inline]
+pub fn gyroscopic(inertia: &AngularInertia, w: &AngularVector) -> AngularVector {
+    w.cross(&(inertia * w))
+}
+
+/// Dot product of two angular vectors.
+#[inline]
+pub fn angular_dot(a: &AngularVector, b: &AngularVector) -> f64 {
+    a.dot(b)
+}
+
+/// Orientation after turning at a constant `ω` for `dt` from `rotation` (exact exponential map).
+#[inline]
+pub fn integrate_rotation(rotation: &Rotation, w: &AngularVector, dt: f64) -> Rotation {
+    Rotation::from_scaled_axis(w * dt) * rotation
+}
+
+/// Weighted sum `a·qa + b·qb` of two orientations (used by the Runge–Kutta combinations),
+/// renormalised; `qb` is taken in the hemisphere of `qa` so that `q` and `−q` combine right.
+#[inline]
+pub fn combine_rotations(a: f64, qa: &Rotation, b: f64, qb: &Rotation) -> Rotation {
+    let (qa, mut qb) = (qa.into_inner(), qb.into_inner());
+    if qa.dot(&qb) < 0.0 {
+        qb = -qb;
+    }
+    Rotation::new_normalize(qa * a + qb * b)
+}
+
+/// `I⁻¹ x` restricted to the free rotation axes: the rows and columns of locked world axes are
+/// removed, so the free components solve `I_ff y_f = x_f` and the locked ones are zero.
+#[inline]
+pub fn inertia_solve_locked(
+    inertia: &AngularInertia,
+    x: &AngularVector,
+    locked: &[bool; ANGULAR_DIM],
+) -> AngularVector {
+    if !locked.iter().any(|&l| l) {
+        return inertia_solve(inertia, x);
+    }
+    let mut m = *inertia;
+    let mut rhs = *x;
+    for (k, &l) in locked.iter().enumerate() {
+        if l {
+            m.row_mut(k).fill(0.0);
+            m.column_mut(k).fill(0.0);
+            m[(k, k)] = 1.0;
+            rhs[k] = 0.0;
+        }
+    }
+    inertia_solve(&m, &rhs)
+}
+
+/// An angular vector with its locked components set to zero.
+#[inline]
+pub fn lock_angular(w: &AngularVector, locked: &[bool; ANGULAR_DIM]) -> AngularVector {
+    AngularVector::from_fn(|k, _| if locked[k] { 0.0 } else { w[k] })
+}
+
+/// The zero angular vector.
+#[inline]
+pub fn angular_zero() -> AngularVector {
+    AngularVector::zeros()
+}
+
+/// The rotation vector (axis × angle) of `r`: the `ω dt` that turns the identity into `r`.
+#[inline]
+pub fn rotation_log(r: &Rotation) -> AngularVector {
+    r.scaled_axis()
+}
+
+/// Finiteness of every component of a scalar, vector or angular vector.
+pub trait FiniteAll {
+    /// Whether every component is finite.
+    fn is_finite_all(&self) -> bool;
+}
+
+impl FiniteAll for f64 {
+    fn is_finite_all(&self) -> bool {
+        self.is_finite()
+    }
+}
+
+impl FiniteAll for Vector {
+    fn is_finite_all(&self) -> bool {
+        self.iter().all(|c| c.is_finite())
+    }
+}

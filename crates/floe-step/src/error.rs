@@ -12,15 +12,18 @@ pub enum FailureKind {
     Escaped,
     /// The time step fell below the smallest allowed value.
     TimeStepCollapse,
+    /// A rigid body's position, orientation or velocity became NaN or infinite.
+    BodyNonFinite,
 }
 
-/// A failed step: what happened, to which particle (its creation id), at which step and time.
+/// A failed step: what happened, to which particle (its creation id) or body (its index), at
+/// which step and time.
 /// The simulation keeps the state from before the failed step.
 #[derive(Clone, Debug, PartialEq)]
 pub struct StepError {
     /// What went wrong.
     pub kind: FailureKind,
-    /// Creation id of the offending particle.
+    /// Creation id of the offending particle, or index of the offending body.
     pub particle: u32,
     /// Number of the step that failed (steps completed before it).
     pub step: u64,
@@ -36,10 +39,12 @@ impl fmt::Display for StepError {
             FailureKind::NonFinite => "non-finite state",
             FailureKind::Escaped => "particle left the domain",
             FailureKind::TimeStepCollapse => "time step collapsed",
+            FailureKind::BodyNonFinite => "non-finite body state",
         };
+        let subject = if self.kind == FailureKind::BodyNonFinite { "body" } else { "particle" };
         write!(
             f,
-            "{what}: particle {} at step {} (t = {:.6e} s): {}; the state before this step is kept",
+            "{what}: {subject} {} at step {} (t = {:.6e} s): {}; the state before this step is kept",
             self.particle, self.step, self.time, self.detail
         )
     }

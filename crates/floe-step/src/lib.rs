@@ -14,12 +14,15 @@ pub use error::{FailureKind, StepError};
 
 macro_rules! dimension_modules {
     () => {
+        #[path = "../shared/dem.rs"]
+        pub mod dem;
         #[path = "../shared/fill.rs"]
         pub mod fill;
         #[path = "../shared/scene.rs"]
         pub mod scene;
         #[path = "../shared/simulation.rs"]
         pub mod simulation;
+        pub use dem::DemSimulation;
         pub use scene::SceneBuilder;
         pub use simulation::Simulation;
     };
@@ -27,6 +30,8 @@ macro_rules! dimension_modules {
 
 /// Scenes and stepping in two dimensions.
 pub mod d2 {
+    pub use floe_body::d2 as body;
+    pub use floe_contact::d2 as contact;
     pub use floe_math::d2 as math;
     pub use floe_sph::d2 as sph;
     dimension_modules!();
@@ -35,6 +40,8 @@ pub mod d2 {
 
 /// Scenes and stepping in three dimensions.
 pub mod d3 {
+    pub use floe_body::d3 as body;
+    pub use floe_contact::d3 as contact;
     pub use floe_math::d3 as math;
     pub use floe_sph::d3 as sph;
     dimension_modules!();

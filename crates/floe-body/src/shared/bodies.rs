@@ -1,0 +1,119 @@
+//! The bodies of a scene and their Runge–Kutta stages.
+//!
+//! Each stage of the third-order TVD scheme (METHOD-NOTES §7) is
+//! `U ← a·Uⁿ + b·(U + Δt L(U))` with `(a, b) = (0, 1), (¾, ¼), (⅓, ⅔)`, where `U` is
+//! (com, orientation, velocity, angular velocity) and `L` gives (v, ω, F/m, I⁻¹(τ − ω×Iω))
+//! (4.8). Orientations combine as renormalised quaternions (angles in 2D) after an exact
+//! rotation by `ω Δt`. Fixed bodies are never touched, kinematic ones move at their constant
+//! velocity, prescribed ones are set to their trajectory at the stage time.
+
+use super::body::{BodyState, RigidBody};
+use super::math::{combine_rotations, integrate_rotation, AngularVector, Vector};
+use super::motion::Motion;
+
+/// Force on the centre of mass and torque about it, besides gravity and the external load.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct Load {
+    /// Force, N.
+    pub force: Vector,
+    /// Torque about the centre of mass, N·m.
+    pub torque: AngularVector,
+}
+
+impl Default for Load {
+    fn default() -> Self {
+        Self { force: Vector::zeros(), torque: super::math::angular_zero() }
+    }
+}
+
+/// All the bodies of a scene, with gravity and the state at the start of the current step.
+#[derive(Clone, Debug)]
+pub struct BodySet {
+    /// The bodies, in the order they were added.
+    pub bodies: Vec<RigidBody>,
+    /// Gravity, m/s².
+    pub gravity: Vector,
+    start: Vec<BodyState>,
+}
+
+impl BodySet {
+    /// An empty set under `gravity`.
+    pub fn new(gravity: Vector) -> Self {
+        Self { bodies: Vec::new(), gravity, start: Vec::new() }
+    }
+
+    /// Adds a body; returns its index.
+    pub fn push(&mut self, body: RigidBody) -> usize {
+        self.bodies.push(body);
+        self.bodies.len() - 1
+    }
+
+    /// Number of bodies.
+    pub fn len(&self) -> usize {
+        self.bodies.len()
+    }
+
+    /// Whether there is no body.
+    pub fn is_empty(&self) -> bool {
+        self.bodies.is_empty()
+    }
+
+    /// Whether any body moves at all (else a step has nothing to integrate).
+    pub fn any_moving(&self) -> bool {
+        self.bodies.iter().any(|b| b.motion != Motion::Fixed)
+    }
+
+    /// Remembers the state at the start of a step (`Uⁿ`).
+    pub fn begin_step(&mut self) {
+        self.start.clear();
+        self.start.extend(self.bodies.iter().map(|b| b.state));
+    }
+
+    /// Puts every body back to the start of the step (after a failed step).
+    pub fn restore_start(&mut self) {
+        for (b, s) in self.bodies.iter_mut().zip(&self.start) {
+            b.state = *s;
+        }
+    }
+
+    /// The state at the start of the current step.
+    pub fn start_states(&self) -> &[BodyState] {
+        &self.start
+    }
+
+    /// Gravity plus the external load plus `load` on a dynamic body, as (force, torque).
+    fn total_load(&self, body: &RigidBody, load: &Load) -> (Vector, AngularVector) {
+        (load.force + body.external_force + self.gravity * body.mass(), load.torque + body.external_torque)
+    }
+
+    /// One Runge–Kutta stage `U ← a·Uⁿ + b·(U + Δt L(U))` for every body, with `loads[i]` the
+    /// contact and hydraulic load on body `i` evaluated at the current `U`; `time` is the time
+    /// the stage's result stands for (prescribed bodies are placed there).
+    pub fn stage(&mut self, a: f64, b: f64, dt: f64, loads: &[Load], time: f64) {
+        debug_assert_eq!(self.start.len(), self.bodies.len(), "begin_step before the stages");
+        for i in 0..self.bodies.len() {
+            let (force, torque) = self.total_load(&self.bodies[i], &loads.get(i).copied().unwrap_or_default());
+            let start = self.start[i];
+            let body = &mut self.bodies[i];
+            match &body.motion {
+                Motion::Fixed => {}
+                Motion::Trajectory(path) => {
+                    let k = path.sample(time);
+                    body.state =
+                        BodyState { com: k.com, rotation: k.rotation, velocity: k.velocity, angular_velocity: k.angular_velocity };
+                }
+                Motion::Kinematic { .. } | Motion::Dynamic => {
+                    let (acc, alpha) = body.accelerations(&force, &torque);
+                    let s = body.state;
+                    let euler_rotation = integrate_rotation(&s.rotation, &s.angular_velocity, dt);
+                    body.state = BodyState {
+                        com: start.com * a + (s.com + s.velocity * dt) * b,
+                        rotation: if a == 0.0 { euler_rotation } else { combine_rotations(a, &start.rotation, b, &euler_rotation) },
+                        velocity: start.velocity * a + (s.velocity + acc * dt) * b,
+                        angular_velocity: start.angular_velocity * a + (s.angular_velocity + alpha * dt) * b,
+                    };
+                }
+            }
+        }
+    }
+}

@@ -1,0 +1,122 @@
+//! Narrow phase: where two bodies touch, from an analytic sphere–sphere test or parry's
+//! contact and contact-manifold queries.
+
+use super::body::glue::from_parry;
+use super::body::parry::math::Pose;
+use super::body::parry::query::{self, ContactManifold, DefaultQueryDispatcher, PersistentQueryDispatcher};
+use super::body::RigidBody;
+use super::math::Vector;
+
+/// One contact point between bodies `a` and `b`.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct ContactPoint {
+    /// Point half-way between the two surfaces, m.
+    pub point: Vector,
+    /// Unit normal from `a` towards `b`.
+    pub normal: Vector,
+    /// Signed separation along the normal: negative when the bodies overlap, m.
+    pub distance: f64,
+}
+
+/// Deepest contact between `a` and `b` within `prediction` (one point; used by the soft model,
+/// whose shapes touch at a single point). Spheres are handled analytically.
+pub fn deepest_contact(a: &RigidBody, b: &RigidBody, prediction: f64) -> Option<ContactPoint> {
+    if let (Some(ra), Some(rb)) = (a.shape.ball_radius(), b.shape.ball_radius()) {
+        return ball_ball(&a.state.com, ra, &b.state.com, rb, prediction);
+    }
+    let c = query::contact(&a.parry_pose(), a.shape.parry(), &b.parry_pose(), b.shape.parry(), prediction).ok()??;
+    let (p1, p2) = (from_parry(c.point1), from_parry(c.point2));
+    Some(ContactPoint { point: 0.5 * (p1 + p2), normal: from_parry(c.normal1), distance: c.dist })
+}
+
+/// Contact between spheres (discs in 2D) of radii `ra`, `rb` centred at `xa`, `xb` (4.31).
+#[inline]
+pub fn ball_ball(xa: &Vector, ra: f64, xb: &Vector, rb: f64, prediction: f64) -> Option<ContactPoint> {
+    let d = xb - xa;
+    let dist2 = d.norm_squared();
+    let reach = ra + rb + prediction;
+    if dist2 > reach * reach {
+        return None;
+    }
+    let dist = dist2.sqrt();
+    let normal = if dist > 0.0 { d / dist } else { Vector::from_fn(|k, _| if k == 0 { 1.0 } else { 0.0 }) };
+    let distance = dist - ra - rb;
+    Some(ContactPoint { point: xa + normal * (ra + 0.5 * distance), normal, distance })
+}
+
+/// Reusable buffers for manifold queries.
+#[derive(Default)]
+pub struct ManifoldScratch {
+    manifolds: Vec<ContactManifold<(), ()>>,
+}
+
+fn world(pose: &Pose, sub: Option<&Pose>, p: super::body::parry::math::Vector) -> Vector {
+    let p = match sub {
+        Some(s) => s.transform_point(p),
+        None => p,
+    };
+    from_parry(pose.transform_point(p))
+}
+
+fn world_vector(pose: &Pose, sub: Option<&Pose>, v: super::body::parry::math::Vector) -> Vector {
+    let v = match sub {
+        Some(s) => s.transform_vector(v),
+        None => v,
+    };
+    from_parry(pose.transform_vector(v))
+}
+
+/// Every contact point between `a` and `b` within `prediction` (parry's contact manifolds:
+/// up to 2 points per face pair in 2D, more in 3D), appended to `out`. Spheres are analytic.
+pub fn manifold_contacts(
+    a: &RigidBody,
+    b: &RigidBody,
+    prediction: f64,
+    scratch: &mut ManifoldScratch,
+    out: &mut Vec<ContactPoint>,
+) {
+    if let (Some(ra), Some(rb)) = (a.shape.ball_radius(), b.shape.ball_radius()) {
+        out.extend(ball_ball(&a.state.com, ra, &b.state.com, rb, prediction));
+        return;
+    }
+    let (pa, pb) = (a.parry_pose(), b.parry_pose());
+    let pos12 = pa.inv_mul(&pb);
+    scratch.manifolds.clear();
+    let mut workspace = None;
+    let found = DefaultQueryDispatcher.contact_manifolds(
+        &pos12,
+        a.shape.parry(),
+        b.shape.parry(),
+        prediction,
+        &mut scratch.manifolds,
+        &mut workspace,
+    );
+    if found.is_err() {
+        // No manifold for this pair of shapes: fall back to the deepest point.
+        out.extend(deepest_contact(a, b, prediction));
+        return;
+    }
+    for m in &scratch.manifolds {
+        let (s1, s2) = (m.subshape_pos1(), m.subshape_pos2());
+        let normal = world_vector(&pa, s1, m.local_n1);
+        let norm = normal.norm();
+        if norm.is_nan() || norm <= 0.0 {
+            continue;
+        }
+        let normal = normal / norm;
+        for c in &m.points {
+            let p1 = world(&pa, s1, c.local_p1);
+            // local_p2 is in the frame of shape 2 (or its subshape).
+            let p2 = {
+                let p = match s2 {
+                    Some(s) => s.transform_point(c.local_p2),
+                    None => c.local_p2,
+                };
+                from_parry(pb.transform_point(p))
+            };
+            if c.dist <= prediction {
+                out.push(ContactPoint { point: 0.5 * (p1 + p2), normal, distance: c.dist });
+            }
+        }
+    }
+}

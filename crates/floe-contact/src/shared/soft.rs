@@ -1,0 +1,135 @@
+//! Soft-sphere contacts: linear spring–dashpot with Coulomb friction and a tangential history
+//! per contact (thesis 4.30–4.47; METHOD-NOTES §10).
+//!
+//! Inside the three Runge–Kutta stages the tangential spring is a stage variable: each stage
+//! uses the history committed at the start of the step, turned onto the stage's contact plane,
+//! plus the stage displacement `D`, which follows the Runge–Kutta combinations
+//! (`D₁ = Δt v_t⁰`, `D₂ = ¼(D₁ + Δt v_t¹)`, `D₃ = ⅔(D₂ + Δt v_t²)`). The friction cap acts on
+//! each stage's force only; the history is committed once per step, from the end-of-step state
+//! (at the first stage of the next step), and reset to the capped force when the contact slides.
+
+use super::body::bodies::Load;
+use super::body::RigidBody;
+use super::geometry::{deepest_contact, ContactPoint};
+use crate::material::SpringDashpot;
+use super::math::{moment, AngularVector, Vector};
+use rayon::prelude::*;
+
+/// History and stage state of one candidate pair.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct SoftPair {
+    /// Body indices, `a < b`.
+    pub a: u32,
+    /// Second body.
+    pub b: u32,
+    /// Spring–dashpot coefficients of the pair.
+    pub coefficients: SpringDashpot,
+    /// Tangential spring committed at the start of the step (zero when not in contact).
+    pub history: Vector,
+    /// Stage displacement `D` of the tangential spring since the start of the step.
+    pub displacement: Vector,
+    /// Whether the pair touched at the last evaluated stage.
+    pub touching: bool,
+}
+
+/// The force one pair exerts in one stage.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct PairForce {
+    /// Contact point, m.
+    pub point: Vector,
+    /// Unit normal from `a` to `b`.
+    pub normal: Vector,
+    /// Normal force magnitude on `b` along `normal` (negative when the dashpot pulls), N.
+    pub normal_force: f64,
+    /// Tangential force on `b`, N.
+    pub tangential_force: Vector,
+    /// Overlap δ_n (4.31), m.
+    pub overlap: f64,
+}
+
+/// `v` turned onto the plane normal to `n` keeping its length (the accepted equivalent of
+/// the rotation (4.35–4.36), METHOD-NOTES §10).
+#[inline]
+fn onto_plane_keep_length(v: &Vector, n: &Vector) -> Vector {
+    let len2 = v.norm_squared();
+    if len2 == 0.0 {
+        return *v;
+    }
+    let p = v - n * v.dot(n);
+    let plen2 = p.norm_squared();
+    if plen2 > 0.0 {
+        p * (len2 / plen2).sqrt()
+    } else {
+        Vector::zeros()
+    }
+}
+
+/// Evaluates one pair at the current state.
+///
+/// `stage` 0 commits the history of the last step first; `weight` is the `b` of the stage
+/// (`U ← a·Uⁿ + b·(U + Δt L)`), used to advance the stage displacement.
+#[inline]
+pub fn evaluate_pair(pair: &mut SoftPair, bodies: &[RigidBody], stage: usize, dt: f64, weight: f64) -> Option<PairForce> {
+    let (ba, bb) = (&bodies[pair.a as usize], &bodies[pair.b as usize]);
+    let contact = deepest_contact(ba, bb, 0.0).filter(|c| c.distance < 0.0);
+    let Some(ContactPoint { point, normal, distance }) = contact else {
+        pair.touching = false;
+        pair.history = Vector::zeros();
+        pair.displacement = Vector::zeros();
+        return None;
+    };
+    let c = &pair.coefficients;
+    let v_rel = bb.velocity_at(&point) - ba.velocity_at(&point);
+    let v_n = v_rel.dot(&normal);
+    let v_t = v_rel - normal * v_n;
+    let overlap = -distance;
+    // (4.30): spring and dashpot, not clamped at zero (METHOD-NOTES §10).
+    let normal_force = c.k_n * overlap - c.eta_n * v_n;
+    let mut tangential_force = Vector::zeros();
+    if c.friction > 0.0 {
+        let spring = onto_plane_keep_length(&pair.history, &normal)
+            + (pair.displacement - normal * pair.displacement.dot(&normal));
+        let trial = -spring * c.k_t - v_t * c.eta_t;
+        let limit = c.friction * normal_force.max(0.0);
+        let trial_norm = trial.norm();
+        let capped = trial_norm > limit;
+        tangential_force = if capped && trial_norm > 0.0 { trial * (limit / trial_norm) } else { trial };
+        if stage == 0 {
+            // Commit the end-of-step history; after sliding it matches the capped force.
+            pair.history = if capped { -(tangential_force + v_t * c.eta_t) / c.k_t } else { spring };
+            pair.displacement = Vector::zeros();
+        }
+        pair.displacement = (pair.displacement + v_t * dt) * weight;
+    } else if stage == 0 {
+        pair.history = Vector::zeros();
+        pair.displacement = Vector::zeros();
+    }
+    pair.touching = true;
+    Some(PairForce { point, normal, normal_force, tangential_force, overlap })
+}
+
+/// Evaluates every pair (in parallel) and adds the forces and torques to `loads`; returns the
+/// per-pair forces (`None` where not touching) in pair order.
+pub fn soft_loads(
+    pairs: &mut [SoftPair],
+    bodies: &[RigidBody],
+    stage: usize,
+    dt: f64,
+    weight: f64,
+    forces: &mut Vec<Option<PairForce>>,
+    loads: &mut [Load],
+) {
+    forces.clear();
+    pairs.par_iter_mut().map(|p| evaluate_pair(p, bodies, stage, dt, weight)).collect_into_vec(forces);
+    for (p, f) in pairs.iter().zip(forces.iter()) {
+        let Some(f) = f else { continue };
+        let force_b = f.normal * f.normal_force + f.tangential_force;
+        let (a, b) = (p.a as usize, p.b as usize);
+        let torque_a: AngularVector = moment(&(f.point - bodies[a].state.com), &(-force_b));
+        let torque_b: AngularVector = moment(&(f.point - bodies[b].state.com), &force_b);
+        loads[a].force -= force_b;
+        loads[a].torque += torque_a;
+        loads[b].force += force_b;
+        loads[b].torque += torque_b;
+    }
+}

@@ -1,0 +1,167 @@
+//! Scenes of rigid bodies and contacts without fluid (DEM): the bodies advance in the
+//! third-order TVD Runge–Kutta stages of METHOD-NOTES §7 with soft contact forces evaluated at
+//! every stage, and hard impulses act at the end of each step (§4.6). No SPH work is done.
+
+use crate::error::{FailureKind, StepError};
+use super::body::math::FiniteAll;
+use super::body::bodies::Load;
+use super::body::BodySet;
+use super::contact::{ContactRecord, ContactSettings, ContactSolver};
+use floe_contact::MaterialTable;
+
+/// Stage coefficients `(a, b, c)`: `U ← a·Uⁿ + b·(U + Δt L(U))`, standing for time `tⁿ + c Δt`.
+const STAGES: [(f64, f64, f64); 3] = [(0.0, 1.0, 1.0), (0.75, 0.25, 0.5), (1.0 / 3.0, 2.0 / 3.0, 1.0)];
+
+/// A scene of bodies and contacts.
+pub struct DemSimulation {
+    /// The bodies (read their states here).
+    pub bodies: BodySet,
+    contacts: ContactSolver,
+    time: f64,
+    steps: u64,
+    fixed_dt: Option<f64>,
+    last_dt: f64,
+    loads: Vec<Load>,
+    pool: std::sync::Arc<rayon::ThreadPool>,
+}
+
+impl DemSimulation {
+    /// A simulation of `bodies` with contact `materials`, on `threads` threads (0: all cores).
+    /// `dt`, when given, caps the time step (the soft-contact limit t_c/50 still applies).
+    pub fn new(
+        bodies: BodySet,
+        materials: MaterialTable,
+        settings: ContactSettings,
+        dt: Option<f64>,
+        threads: usize,
+    ) -> Result<Self, String> {
+        if let Some(dt) = dt {
+            if !(dt.is_finite() && dt > 0.0) {
+                return Err(format!("dt must be positive and finite, got {dt}"));
+            }
+        }
+        let contacts = ContactSolver::new(materials, settings, &bodies)?;
+        let pool = rayon::ThreadPoolBuilder::new().num_threads(threads).build().map_err(|e| e.to_string())?;
+        let n = bodies.len();
+        Ok(Self {
+            bodies,
+            contacts,
+            time: 0.0,
+            steps: 0,
+            fixed_dt: dt,
+            last_dt: 0.0,
+            loads: vec![Load::default(); n],
+            pool: std::sync::Arc::new(pool),
+        })
+    }
+
+    /// Simulated time, s.
+    pub fn time(&self) -> f64 {
+        self.time
+    }
+
+    /// Steps done.
+    pub fn steps(&self) -> u64 {
+        self.steps
+    }
+
+    /// The last step's Δt, s.
+    pub fn last_dt(&self) -> f64 {
+        self.last_dt
+    }
+
+    /// The contact solver (records, loads, settings).
+    pub fn contacts(&self) -> &ContactSolver {
+        &self.contacts
+    }
+
+    /// The deepest overlap between two bodies (not both fixed), relative to the smaller one's
+    /// size, as `(a, b, overlap / size)` (for checking a scene before it runs).
+    pub fn deepest_overlap(&mut self) -> Option<(u32, u32, f64)> {
+        self.contacts.deepest_overlap(&self.bodies.bodies)
+    }
+
+    /// Contact force and torque on each body, averaged over the last step (gravity and
+    /// external loads not included).
+    pub fn contact_loads(&self) -> &[Load] {
+        self.contacts.contact_loads()
+    }
+
+    /// Contacts of the last step with their step-averaged forces.
+    pub fn contact_records(&self) -> &[ContactRecord] {
+        self.contacts.records()
+    }
+
+    /// The time step the next step will take: the user's Δt, capped by t_c/50 (4.47); without
+    /// either, 1% of the smallest body size per fastest speed (or per √(g·size) at rest).
+    pub fn time_step(&self) -> f64 {
+        let soft = self.contacts.time_step_limit(&self.bodies);
+        match (self.fixed_dt, soft) {
+            (Some(a), Some(b)) => a.min(b),
+            (Some(a), None) => a,
+            (None, Some(b)) => b,
+            (None, None) => {
+                let moving = self.bodies.bodies.iter().filter(|b| b.motion != super::body::Motion::Fixed);
+                let size = moving.clone().map(|b| b.shape.characteristic_size()).fold(f64::INFINITY, f64::min);
+                let speed = moving.map(|b| b.state.velocity.norm()).fold(0.0, f64::max);
+                let g = self.bodies.gravity.norm();
+                if size.is_finite() {
+                    0.01 * size / speed.max((g * size).sqrt()).max(f64::MIN_POSITIVE)
+                } else {
+                    1e-3
+                }
+            }
+        }
+    }
+
+    /// One step; on failure the state before it is kept and the error names the body.
+    pub fn step(&mut self) -> Result<(), StepError> {
+        let pool = self.pool.clone();
+        pool.install(|| self.step_inner(None))
+    }
+
+    fn step_inner(&mut self, max_dt: Option<f64>) -> Result<(), StepError> {
+        let mut dt = self.time_step();
+        if let Some(m) = max_dt {
+            dt = dt.min(m);
+        }
+        self.bodies.begin_step();
+        for (stage, &(a, b, c)) in STAGES.iter().enumerate() {
+            self.loads.iter_mut().for_each(|l| *l = Load::default());
+            self.contacts.stage_loads(&self.bodies.bodies, stage, dt, b, &mut self.loads);
+            self.bodies.stage(a, b, dt, &self.loads, self.time + c * dt);
+        }
+        self.contacts.end_of_step(&mut self.bodies.bodies, dt);
+        if let Some((i, body)) = self.bodies.bodies.iter().enumerate().find(|(_, b)| {
+            let s = &b.state;
+            !(s.com.iter().chain(s.velocity.iter()).all(|c| c.is_finite())
+                && super::body::math::rotation_log(&s.rotation).is_finite_all()
+                && s.angular_velocity.is_finite_all())
+        }) {
+            let detail = format!("position {:?}, velocity {:?}", body.state.com.as_slice(), body.state.velocity.as_slice());
+            self.bodies.restore_start();
+            return Err(StepError {
+                kind: FailureKind::BodyNonFinite,
+                particle: i as u32,
+                step: self.steps,
+                time: self.time,
+                detail,
+            });
+        }
+        self.time += dt;
+        self.steps += 1;
+        self.last_dt = dt;
+        Ok(())
+    }
+
+    /// Steps until `time` (the last step is shortened to land on it).
+    pub fn advance_to(&mut self, time: f64) -> Result<(), StepError> {
+        let pool = self.pool.clone();
+        pool.install(|| {
+            while self.time < time * (1.0 - 1e-14) {
+                self.step_inner(Some(time - self.time))?;
+            }
+            Ok(())
+        })
+    }
+}
