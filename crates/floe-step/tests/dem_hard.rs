@@ -87,3 +87,86 @@ fn bouncing_sphere_matches_6_2() {
         assert!((ts / t - 1.0).abs() < 5e-3, "impact {k} time {ts} vs {t}");
     }
 }
+
+/// METHOD-NOTES §9 / (4.21–4.23): a tilted box hitting a frictionless plane at one corner.
+/// Through the impulse the tangential momentum and the angular momentum about the contact
+/// point are conserved, and the kinetic energy falls by ½(1−ε²) v_n² / K, with K the inverse
+/// effective mass of the corner along the normal.
+#[test]
+fn tilted_box_impulse_conserves_tangential_and_angular_momentum() {
+    use floe_step::d3::contact::geometry::{manifold_contacts, ManifoldScratch};
+    use floe_step::d3::contact::hard::{resolve_impulses, HardSettings, ImpulsePoint};
+    for eps in [0.0, 0.5, 1.0] {
+        let shape = Arc::new(BodyShape::new(Shape::Cuboid { half_extents: Vector::new(0.05, 0.1, 0.3) }).unwrap());
+        let rotation = Rotation::from_scaled_axis(Vector::new(0.4, -0.3, 0.2));
+        let mut bx = RigidBody::new(shape, Vector::zeros(), rotation, Some(917.0), None, Motion::Dynamic).unwrap();
+        // Put the lowest corner just into the floor, moving down, sideways and spinning.
+        let (lo, _) = bx.shape.aabb(&bx.origin(), &bx.state.rotation);
+        bx.state.com.z -= lo.z + 1e-6;
+        bx.set_velocity(Vector::new(0.3, -0.2, -2.0), Vector::new(1.0, 0.5, -0.7));
+        let mut bodies = vec![bx, floor()];
+        let mut found = Vec::new();
+        manifold_contacts(&bodies[0], &bodies[1], 0.0, &mut ManifoldScratch::default(), &mut found);
+        assert_eq!(found.len(), 1, "one corner touches: {found:?}");
+        let c = found[0];
+        let before = bodies[0].clone();
+        let k = before.inverse_effective_mass(&c.point, &c.normal);
+        let v_n = -before.velocity_at(&c.point).dot(&c.normal); // floor is b, box is a: v_rel = −v_box
+        let mut points = vec![ImpulsePoint::new(0, 1, c, eps, 0.0, 0.1)];
+        let settings = HardSettings { correction_fraction: 0.0, ..HardSettings::default() };
+        resolve_impulses(&mut bodies, &mut points, 1e-4, &settings);
+        let after = &bodies[0];
+        let p0 = before.state.velocity * before.mass();
+        let p1 = after.state.velocity * after.mass();
+        let l0 = before.angular_momentum_about(&c.point);
+        let l1 = after.angular_momentum_about(&c.point);
+        let de = after.kinetic_energy() - before.kinetic_energy();
+        let de_exact = -0.5 * (1.0 - eps * eps) * v_n * v_n / k;
+        println!(
+            "eps {eps}: Δp_t {:.2e}, ΔL {:.2e}, ΔE {de:.6e} (exact {de_exact:.6e})",
+            (p1 - p0).xy().norm(),
+            (l1 - l0).norm()
+        );
+        assert!((p1 - p0).xy().norm() < 1e-12 * p0.norm());
+        assert!((l1 - l0).norm() < 1e-12 * l0.norm().max(1.0));
+        assert!((de - de_exact).abs() < 1e-9 * before.kinetic_energy(), "ΔE {de} vs {de_exact}");
+        // The corner leaves at −ε times its approach speed.
+        let v_after = -bodies[0].velocity_at(&c.point).dot(&c.normal);
+        assert!((v_after + eps * v_n).abs() < 1e-9, "corner speed {v_after} vs {}", -eps * v_n);
+    }
+}
+
+/// A tilted box with ε = 0.5 dropped on a plane comes to rest: after 5 s its penetration is
+/// under 1% of its size, and for a further 5 s its kinetic energy stays below 1e-6 of its
+/// initial potential energy (no jitter, no energy gain).
+#[test]
+fn dropped_box_comes_to_rest() {
+    let g = 9.81;
+    let half = Vector::new(0.05, 0.05, 0.05);
+    let shape = Arc::new(BodyShape::new(Shape::Cuboid { half_extents: half }).unwrap());
+    let rotation = Rotation::from_scaled_axis(Vector::new(0.3, 0.2, 0.1));
+    let bx = RigidBody::new(shape, Vector::new(0.0, 0.0, 0.3), rotation, Some(500.0), None, Motion::Dynamic).unwrap();
+    let pe0 = bx.mass() * g * (0.3 - 0.05);
+    let mut set = BodySet::new(Vector::new(0.0, 0.0, -g));
+    set.push(bx);
+    set.push(floor());
+    let mut sim = DemSimulation::new(set, materials(0.5, 0.0), ContactSettings::default(), None, 1).unwrap();
+    sim.advance_to(5.0).unwrap();
+    let mut worst_ke: f64 = 0.0;
+    let mut worst_pen: f64 = 0.0;
+    while sim.time() < 10.0 {
+        sim.step().unwrap();
+        let b = &sim.bodies.bodies[0];
+        worst_ke = worst_ke.max(b.kinetic_energy());
+        let (lo, _) = b.shape.aabb(&b.origin(), &b.state.rotation);
+        worst_pen = worst_pen.max(-lo.z);
+    }
+    println!(
+        "dt {:.2e}: largest KE/PE0 over 5–10 s {:.2e}, penetration {:.2e} of the size",
+        sim.last_dt(),
+        worst_ke / pe0,
+        worst_pen / 0.1
+    );
+    assert!(worst_pen < 0.01 * 0.1, "penetration {worst_pen}");
+    assert!(worst_ke < 1e-6 * pe0, "kinetic energy {worst_ke} vs potential {pe0}");
+}

@@ -125,6 +125,9 @@ pub fn naive_candidate_pairs(boxes: &[Aabb]) -> Vec<(u32, u32)> {
 
 /// Cell size: this quantile of the boxes' largest extents.
 const CELL_QUANTILE: f64 = 0.9;
+/// Relative margin of the cell size over the quantile (far above the cell map's rounding, about
+/// `2^-32` cell at most).
+const CELL_MARGIN: f64 = 1e-6;
 /// Boxes larger than this many cells do not take part in placing the grid's origin.
 const LARGE_CELLS: f64 = 4.0;
 /// A level with at most this many boxes tests all their pairs directly.
@@ -714,13 +717,16 @@ fn brute_force(boxes: &[Aabb], ids: &[u32], out: &mut Vec<(u32, u32)>) {
 }
 
 /// The cell size for the boxes `ids` (non-empty): the [`CELL_QUANTILE`] of their largest
-/// extents, or, if that is zero, the spread of the boxes over `N^(1/D)`; always positive and
-/// finite.
+/// extents (times `1 + CELL_MARGIN`), or, if that is zero, the spread of the boxes over
+/// `N^(1/D)`; always positive and finite.
 fn cell_size(boxes: &[Aabb], ids: &[u32], extents: &mut Vec<f64>) -> f64 {
     extents.clear();
     extents.extend(ids.iter().map(|&i| boxes[i as usize].max_extent()));
     let rank = ((extents.len() - 1) as f64 * CELL_QUANTILE) as usize;
-    let (_, &mut mut h, _) = extents.select_nth_unstable_by(rank, f64::total_cmp);
+    let (_, &mut quantile, _) = extents.select_nth_unstable_by(rank, f64::total_cmp);
+    // A hair above the quantile, so that rounding in the cell map cannot make a box of exactly
+    // that size span three cells (equal spheres all have it).
+    let mut h = quantile * (1.0 + CELL_MARGIN);
     if h.is_nan() || h <= 0.0 {
         let mut mins = [f64::INFINITY; DIM];
         let mut maxs = [f64::NEG_INFINITY; DIM];
@@ -979,7 +985,9 @@ mod tests {
             .collect();
         let (bp, pairs) = check(&boxes);
         assert!(pairs.len() > 100);
-        assert!(bp.stats.levels >= 1);
+        // The largest tenth or so are large boxes, handled at the next level.
+        assert!(bp.stats.large_first_level > 32, "large: {}", bp.stats.large_first_level);
+        assert!(bp.stats.levels >= 2);
     }
 
     #[test]
@@ -1002,7 +1010,8 @@ mod tests {
             maxs[0] = x + 0.2;
             boxes.insert(1000, Aabb::new(mins, maxs));
         }
-        // 60 medium bodies of 5 to 50 radii (beyond one level of brute force).
+        // 60 medium bodies, 5 to 50 times the spheres' radius (more than one level can test
+        // pair by pair).
         for m in 0..60 {
             let r = 2.0 * 10f64.powf(rng.unit());
             boxes.insert(50 * m, ball(rng.point(-5.0, side + 5.0), r));
@@ -1043,7 +1052,8 @@ mod tests {
             });
             boxes.push(Aabb::new(corner, corner.add_scalar(1.0)));
         }
-        let (_, pairs) = check(&boxes);
+        let (bp, pairs) = check(&boxes);
+        assert_eq!(bp.stats.large_first_level, 0, "unit boxes must all be small");
         let ordered = (3 * m - 2).pow(DIM as u32) - total;
         assert_eq!(pairs.len(), ordered / 2);
         // Shifted so that faces no longer sit on cell boundaries, loosened by zero.
@@ -1096,46 +1106,81 @@ mod tests {
         }
     }
 
-    /// Timing on 20 000 spheres in a cube; run with
+    /// Random boxes with independent extents per axis (rods and plates), sizes over two orders of
+    /// magnitude.
+    #[test]
+    fn broad_phase_random_aspect_ratios_match_oracle() {
+        let mut rng = Lcg::new(10);
+        let boxes: Vec<Aabb> = (0..1500)
+            .map(|_| {
+                let c = rng.point(0.0, 15.0);
+                let half = Vector::from_fn(|_, _| 0.02 * 100f64.powf(rng.unit()));
+                Aabb::new(c - half, c + half)
+            })
+            .collect();
+        let (bp, pairs) = check(&boxes);
+        assert!(pairs.len() > 500);
+        assert!(bp.stats.large_first_level > 0);
+    }
+
+    /// Timing on 20 000 spheres of radius `r` in a cube, boxes loosened by `0.1 r`; run with
     /// `cargo test --release -p floe-contact broad_phase_timing -- --ignored --nocapture`.
     #[test]
     #[ignore]
     fn broad_phase_timing() {
-        let r = 0.5;
-        let n_side = (20_000f64.powf(1.0 / DIM as f64)).ceil() as usize;
+        let (r, n) = (0.5, 20_000);
+        let n_side = (n as f64).powf(1.0 / DIM as f64).ceil() as usize;
         let mut rng = Lcg::new(9);
-        let mut scenes = Vec::new();
-        // Jittered simple cubic packing, spacing 2r (6 touching neighbours per sphere).
-        let mut lattice = Vec::new();
-        for n in 0..n_side.pow(DIM as u32).min(20_000) {
-            let mut rest = n;
+        // Simple cubic packing, touching spheres (spacing 2r, 6 contacts each; the loosened boxes
+        // also meet the diagonal neighbours), in creation order.
+        let mut packed = Vec::new();
+        for m in 0..n {
+            let mut rest = m;
             let c = Vector::from_fn(|_, _| {
                 let c = (rest % n_side) as f64 * 2.0 * r;
                 rest /= n_side;
-                c + rng.range(-0.02, 0.02) * r
+                c + rng.range(-0.01, 0.01) * r
             });
-            lattice.push(ball(c, r).loosened(0.1 * r));
+            packed.push(ball(c, r).loosened(0.1 * r));
         }
-        scenes.push(("jittered lattice", lattice));
+        // The same in random order.
+        let mut shuffled = packed.clone();
+        for k in (1..shuffled.len()).rev() {
+            shuffled.swap(k, (rng.next() % (k as u64 + 1)) as usize);
+        }
         // Random positions at the same density.
         let side = n_side as f64 * 2.0 * r;
-        scenes.push(("random", (0..20_000).map(|_| ball(rng.point(0.0, side), r).loosened(0.1 * r)).collect()));
-        for (name, boxes) in &scenes {
+        let random = (0..n).map(|_| ball(rng.point(0.0, side), r).loosened(0.1 * r)).collect();
+        // The packed cube on a floor and between two walls.
+        let mut walled = packed.clone();
+        let mut floor = Aabb::new(Vector::repeat(-10.0), Vector::repeat(side + 10.0));
+        floor.maxs[DIM - 1] = 0.0;
+        walled.push(floor);
+        for x in [-r, side - r] {
+            let mut wall = Aabb::new(Vector::repeat(-10.0), Vector::repeat(side + 10.0));
+            wall.mins[0] = x - 0.5;
+            wall.maxs[0] = x;
+            walled.push(wall);
+        }
+        for (name, boxes) in [("packed", packed), ("packed, shuffled", shuffled), ("random", random), ("walled", walled)] {
             let mut bp = BroadPhase::new();
             let mut pairs = Vec::new();
-            bp.candidate_pairs(boxes, &mut pairs);
-            let reps = 50;
-            let t = std::time::Instant::now();
+            bp.candidate_pairs(&boxes, &mut pairs);
+            let (reps, mut best, mut sum) = (100, f64::INFINITY, 0.0);
             for _ in 0..reps {
-                bp.candidate_pairs(boxes, &mut pairs);
+                let t = std::time::Instant::now();
+                bp.candidate_pairs(&boxes, &mut pairs);
+                let e = t.elapsed().as_secs_f64();
+                best = best.min(e);
+                sum += e;
             }
-            let per_call = t.elapsed().as_secs_f64() / reps as f64;
             println!(
-                "broad phase {DIM}D, {name}: {} boxes, {} pairs ({:.1} per box), {:.3} ms per call, {} threads",
+                "broad phase {DIM}D, {name}: {} boxes, {} pairs ({:.1} per box), {:.3} ms per call (mean {:.3}), {} threads",
                 boxes.len(),
                 pairs.len(),
                 2.0 * pairs.len() as f64 / boxes.len() as f64,
-                per_call * 1e3,
+                best * 1e3,
+                sum / reps as f64 * 1e3,
                 rayon::current_num_threads()
             );
         }

@@ -23,8 +23,11 @@ pub struct HardSettings {
     pub max_iterations: usize,
     /// Sweeps stop when no impulse changes by more than this fraction of the largest one.
     pub tolerance: f64,
-    /// Approach speeds below this get no bounce, m/s (resting contact).
+    /// Approach speeds below this get no bounce, m/s (resting contact). The solver raises it
+    /// to `gravity_steps · |g| · Δt`, the approach speed a resting body gains in that many steps.
     pub restitution_threshold: f64,
+    /// See `restitution_threshold`.
+    pub gravity_steps: f64,
     /// Fraction of the overlap (beyond `slop`) removed per step.
     pub correction_fraction: f64,
     /// Overlap tolerated without correction, as a fraction of the smaller body's size.
@@ -39,6 +42,7 @@ impl Default for HardSettings {
             max_iterations: 200,
             tolerance: 1e-9,
             restitution_threshold: 0.0,
+            gravity_steps: 2.0,
             correction_fraction: 0.8,
             slop: 1e-3,
             max_correction: 0.2,

@@ -325,14 +325,14 @@ impl ContactSolver {
         }
     }
 
-    /// Hard impulses at the end of a step of `dt` (after the stages), then the per-body
-    /// contact loads of the step.
-    pub fn end_of_step(&mut self, bodies: &mut [RigidBody], dt: f64) {
+    /// Hard impulses at the end of a step of `dt` (after the stages) under gravity of
+    /// magnitude `gravity`, then the per-body contact loads of the step.
+    pub fn end_of_step(&mut self, bodies: &mut [RigidBody], dt: f64, gravity: f64) {
         if !self.soft_possible {
             self.records.clear();
         }
         if self.hard_possible {
-            self.hard_impulses(bodies, dt);
+            self.hard_impulses(bodies, dt, gravity);
         }
         self.contact_loads.clear();
         self.contact_loads.resize(bodies.len(), Load::default());
@@ -348,7 +348,7 @@ impl ContactSolver {
         }
     }
 
-    fn hard_impulses(&mut self, bodies: &mut [RigidBody], dt: f64) {
+    fn hard_impulses(&mut self, bodies: &mut [RigidBody], dt: f64, gravity: f64) {
         let sweep = |b: &RigidBody| {
             let w = super::math::angular_dot(&b.state.angular_velocity, &b.state.angular_velocity).sqrt();
             (b.state.velocity.norm() + w * bounding_radius(b)) * dt
@@ -391,7 +391,9 @@ impl ContactSolver {
             .collect();
         self.hard_points.clear();
         self.hard_points.extend(per_pair.into_iter().flatten());
-        self.last_solve = resolve_impulses(bodies, &mut self.hard_points, dt, &self.settings.hard);
+        let mut settings = self.settings.hard;
+        settings.restitution_threshold = settings.restitution_threshold.max(settings.gravity_steps * gravity * dt);
+        self.last_solve = resolve_impulses(bodies, &mut self.hard_points, dt, &settings);
         for p in &self.hard_points {
             if p.normal_impulse > 0.0 {
                 self.records.push(ContactRecord {

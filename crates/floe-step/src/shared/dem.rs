@@ -131,7 +131,8 @@ impl DemSimulation {
             self.contacts.stage_loads(&self.bodies.bodies, stage, dt, b, &mut self.loads);
             self.bodies.stage(a, b, dt, &self.loads, self.time + c * dt);
         }
-        self.contacts.end_of_step(&mut self.bodies.bodies, dt);
+        let g = self.bodies.gravity.norm();
+        self.contacts.end_of_step(&mut self.bodies.bodies, dt, g);
         if let Some((i, body)) = self.bodies.bodies.iter().enumerate().find(|(_, b)| {
             let s = &b.state;
             !(s.com.iter().chain(s.velocity.iter()).all(|c| c.is_finite())
