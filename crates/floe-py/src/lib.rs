@@ -1,7 +1,8 @@
 //! Python bindings of floe, compiled by maturin into `floe._core`. This crate only converts
 //! types, releases the GIL around long calls and maps errors; the physics lives in
-//! `floe-sph` and `floe-step`, the argument checking in the Python package.
+//! `floe-sph`, `floe-body`, `floe-contact` and `floe-step`, the argument checking in the Python package.
 
+mod bodies;
 mod convert;
 mod dimension;
 mod run;
@@ -22,6 +23,8 @@ fn _core(m: &Bound<'_, PyModule>) -> PyResult<()> {
     m.add_class::<Scene3D>()?;
     m.add_class::<Simulation2D>()?;
     m.add_class::<Simulation3D>()?;
+    m.add_class::<bodies::BodySimulation2D>()?;
+    m.add_class::<bodies::BodySimulation3D>()?;
     m.add_function(wrap_pyfunction!(shapes::polyline_elements, m)?)?;
     m.add_function(wrap_pyfunction!(shapes::mesh_elements, m)?)?;
     m.add_function(wrap_pyfunction!(shapes::mesh_signed_volume, m)?)?;

@@ -24,9 +24,24 @@ pub fn deepest_contact(a: &RigidBody, b: &RigidBody, prediction: f64) -> Option<
     if let (Some(ra), Some(rb)) = (a.shape.ball_radius(), b.shape.ball_radius()) {
         return ball_ball(&a.state.com, ra, &b.state.com, rb, prediction);
     }
+    if is_half_space(b) && !is_half_space(a) {
+        return deepest_contact(b, a, prediction).map(flipped);
+    }
     let c = query::contact(&a.parry_pose(), a.shape.parry(), &b.parry_pose(), b.shape.parry(), prediction).ok()??;
     let (p1, p2) = (from_parry(c.point1), from_parry(c.point2));
     Some(ContactPoint { point: 0.5 * (p1 + p2), normal: from_parry(c.normal1), distance: c.dist })
+}
+
+/// Whether the body is a half-space. parry 0.31 answers shape–half-space queries wrongly when
+/// the half-space is the second shape (the depth comes out as if the normal were reversed;
+/// measured in this module's tests), so queries always put the half-space first.
+fn is_half_space(body: &RigidBody) -> bool {
+    matches!(body.shape.shape(), super::body::Shape::HalfSpace { .. })
+}
+
+/// The same contact seen from the other body.
+fn flipped(c: ContactPoint) -> ContactPoint {
+    ContactPoint { normal: -c.normal, ..c }
 }
 
 /// Contact between spheres (discs in 2D) of radii `ra`, `rb` centred at `xa`, `xb` (4.31).
@@ -79,6 +94,12 @@ pub fn manifold_contacts(
         out.extend(ball_ball(&a.state.com, ra, &b.state.com, rb, prediction));
         return;
     }
+    if is_half_space(b) && !is_half_space(a) {
+        let start = out.len();
+        manifold_contacts(b, a, prediction, scratch, out);
+        out[start..].iter_mut().for_each(|c| *c = flipped(*c));
+        return;
+    }
     let (pa, pb) = (a.parry_pose(), b.parry_pose());
     let pos12 = pa.inv_mul(&pb);
     scratch.manifolds.clear();
@@ -116,6 +137,53 @@ pub fn manifold_contacts(
             };
             if c.dist <= prediction {
                 out.push(ContactPoint { point: 0.5 * (p1 + p2), normal, distance: c.dist });
+            }
+        }
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use super::super::body::math::Rotation;
+    use super::super::body::{BodyShape, Motion, Shape};
+    use std::sync::Arc;
+
+    fn ball(radius: f64, at: Vector) -> RigidBody {
+        let shape = Arc::new(BodyShape::new(Shape::Ball { radius }).unwrap());
+        RigidBody::new(shape, at, Rotation::identity(), Some(1000.0), None, Motion::Dynamic).unwrap()
+    }
+
+    fn plane(normal: Vector, at: Vector) -> RigidBody {
+        let shape = Arc::new(BodyShape::new(Shape::HalfSpace { normal }).unwrap());
+        RigidBody::new(shape, at, Rotation::identity(), None, None, Motion::Fixed).unwrap()
+    }
+
+    /// Ball against half-spaces of many orientations, in both argument orders, by both
+    /// queries: distance = (x − p)·n − r, normal from the first body to the second.
+    #[test]
+    fn ball_against_half_space_in_both_orders() {
+        let r = 0.05;
+        let mut scratch = ManifoldScratch::default();
+        for k in 0..24 {
+            let angle = k as f64 * 0.37;
+            let mut n = Vector::zeros();
+            n[0] = angle.cos();
+            n[super::super::math::DIM - 1] = angle.sin();
+            let p = n * 0.01;
+            for offset in [0.03, 0.055, -0.02] {
+                let x = p + n * offset;
+                let (b, w) = (ball(r, x), plane(n, p));
+                let exact = offset - r;
+                let c = deepest_contact(&b, &w, 0.1).unwrap();
+                assert!((c.distance - exact).abs() < 1e-12, "{k} {offset}: {c:?}");
+                assert!((c.normal + n).norm() < 1e-12, "normal from ball to plane: {c:?}");
+                let c = deepest_contact(&w, &b, 0.1).unwrap();
+                assert!((c.distance - exact).abs() < 1e-12 && (c.normal - n).norm() < 1e-12, "{c:?}");
+                let mut out = Vec::new();
+                manifold_contacts(&b, &w, 0.1, &mut scratch, &mut out);
+                assert_eq!(out.len(), 1);
+                assert!((out[0].distance - exact).abs() < 1e-12 && (out[0].normal + n).norm() < 1e-12, "{out:?}");
             }
         }
     }

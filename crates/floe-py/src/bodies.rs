@@ -1,0 +1,605 @@
+//! Rigid bodies and contacts without fluid (DEM-only scenes): `BodySimulation{2,3}D`, built in
+//! one call from plain data that `floe.BodyScene` has checked (bodies as dicts, materials as
+//! tuples), so that the same conversion can later feed the coupled fluid scene.
+
+use pyo3::prelude::*;
+
+/// One body as `floe.bodies` hands it over: every key present, `None`/empty where unused.
+/// Sizes and points depend on `kind` (see `shape` in the dimension modules); positions are
+/// where the body frame's origin is, rotations an angle (2D) or a unit quaternion `[w, x, y,
+/// z]` (3D).
+#[derive(FromPyObject)]
+#[pyo3(from_item_all)]
+pub struct BodySpec {
+    kind: String,
+    size: Vec<f64>,
+    points: Vec<Vec<f64>>,
+    triangles: Vec<[u32; 3]>,
+    position: Vec<f64>,
+    rotation: Vec<f64>,
+    density: Option<f64>,
+    mass: Option<f64>,
+    motion: String,
+    velocity: Vec<f64>,
+    angular_velocity: Vec<f64>,
+    /// Times (all > 0), body-frame origins and rotations of the samples after the start pose.
+    trajectory: Option<TrajectorySpec>,
+    lock_translation: Vec<bool>,
+    lock_rotation: Vec<bool>,
+    material: usize,
+    external_force: Vec<f64>,
+    external_torque: Vec<f64>,
+}
+
+/// Contact solver settings; `None` keeps the solver's default.
+#[derive(FromPyObject)]
+#[pyo3(from_item_all)]
+pub struct SettingsSpec {
+    max_iterations: Option<usize>,
+    tolerance: Option<f64>,
+    restitution_threshold: Option<f64>,
+    correction_fraction: Option<f64>,
+    slop: Option<f64>,
+    max_correction: Option<f64>,
+    skin: Option<f64>,
+    steps_per_contact: Option<f64>,
+}
+
+/// A trajectory as (times, body-frame origins, rotations) of the samples after the start.
+pub type TrajectorySpec = (Vec<f64>, Vec<Vec<f64>>, Vec<Vec<f64>>);
+/// A material as (restitution, friction, stiffness, model).
+pub type MaterialSpec = (f64, f64, f64, String);
+/// A pair of materials as (a, b, restitution, friction, stiffness, model).
+pub type PairSpec = (usize, usize, f64, f64, f64, String);
+
+fn model(name: &str) -> Result<floe_contact::ContactModel, String> {
+    match name {
+        "hard" => Ok(floe_contact::ContactModel::Hard),
+        "soft" => Ok(floe_contact::ContactModel::Soft),
+        m => Err(format!("model must be 'hard' or 'soft', got {m:?}")),
+    }
+}
+
+/// The material table of a scene (at least one material: the default when none is given).
+pub fn material_table(materials: &[MaterialSpec], pairs: &[PairSpec]) -> Result<floe_contact::MaterialTable, String> {
+    let mut table = floe_contact::MaterialTable::default();
+    if materials.is_empty() {
+        table.add(floe_contact::Material::default())?;
+    }
+    for (k, (restitution, friction, stiffness, m)) in materials.iter().enumerate() {
+        let material = floe_contact::Material {
+            restitution: *restitution,
+            friction: *friction,
+            stiffness: *stiffness,
+            model: model(m)?,
+        };
+        table.add(material).map_err(|e| format!("material {k}: {e}"))?;
+    }
+    for (a, b, restitution, friction, stiffness, m) in pairs {
+        let pair = floe_contact::PairMaterial {
+            restitution: *restitution,
+            friction: *friction,
+            stiffness: *stiffness,
+            model: model(m)?,
+        };
+        table.set_pair(*a, *b, pair).map_err(|e| format!("pair of materials ({a}, {b}): {e}"))?;
+    }
+    Ok(table)
+}
+
+fn len(name: &str, v: &[f64], n: usize) -> Result<(), String> {
+    if v.len() != n {
+        return Err(format!("{name} must have {n} components, got {}", v.len()));
+    }
+    if let Some(x) = v.iter().find(|x| !x.is_finite()) {
+        return Err(format!("{name} must be finite, got {x}"));
+    }
+    Ok(())
+}
+
+/// Runs `f`, turning a panic inside it (parry on degenerate geometry) into an error message.
+fn guarded<T>(what: &str, f: impl FnOnce() -> Result<T, String>) -> Result<T, String> {
+    match std::panic::catch_unwind(std::panic::AssertUnwindSafe(f)) {
+        Ok(r) => r,
+        Err(payload) => {
+            let msg = payload
+                .downcast_ref::<&str>()
+                .map(|s| s.to_string())
+                .or_else(|| payload.downcast_ref::<String>().cloned())
+                .unwrap_or_else(|| "unknown panic".into());
+            Err(format!("{what} failed inside the geometry library: {msg}"))
+        }
+    }
+}
+
+/// The per-dimension pieces: shapes, rotations and angular vectors.
+mod dim2 {
+    use super::{len, BodySpec};
+    use floe_step::d2::body::math::{AngularVector, Rotation, Vector};
+    use floe_step::d2::body::Shape;
+
+    pub const ROTATION_LEN: usize = 1;
+
+    pub fn vector(v: &[f64]) -> Vector {
+        Vector::new(v[0], v[1])
+    }
+
+    pub fn shape(s: &BodySpec) -> Result<Shape, String> {
+        let points = |min: usize| -> Result<Vec<Vector>, String> {
+            if s.points.len() < min {
+                return Err(format!("{} needs at least {min} points, got {}", s.kind, s.points.len()));
+            }
+            s.points.iter().enumerate().map(|(k, p)| len(&format!("points[{k}]"), p, 2).map(|_| vector(p))).collect()
+        };
+        Ok(match s.kind.as_str() {
+            "ball" => {
+                len("size", &s.size, 1)?;
+                Shape::Ball { radius: s.size[0] }
+            }
+            "box" => {
+                len("half_extents", &s.size, 2)?;
+                Shape::Cuboid { half_extents: vector(&s.size) }
+            }
+            "convex" => Shape::ConvexHull { points: points(3)? },
+            "capsule" => {
+                len("size", &s.size, 2)?;
+                Shape::Capsule { half_height: s.size[0], radius: s.size[1] }
+            }
+            "polyline" => Shape::Polyline { vertices: points(2)? },
+            "half_space" => {
+                len("normal", &s.size, 2)?;
+                Shape::HalfSpace { normal: vector(&s.size) }
+            }
+            k => return Err(format!("a {k} body is not available in 2D")),
+        })
+    }
+
+    pub fn rotation(v: &[f64]) -> Result<Rotation, String> {
+        len("rotation", v, ROTATION_LEN)?;
+        Ok(Rotation::new(v[0]))
+    }
+
+    pub fn rotation_components(r: &Rotation) -> Vec<f64> {
+        vec![r.angle()]
+    }
+
+    pub fn angular(name: &str, v: &[f64]) -> Result<AngularVector, String> {
+        len(name, v, 1)?;
+        Ok(v[0])
+    }
+}
+
+mod dim3 {
+    use super::{len, BodySpec};
+    use floe_step::d3::body::math::{AngularVector, Rotation, Vector};
+    use floe_step::d3::body::Shape;
+
+    pub const ROTATION_LEN: usize = 4;
+
+    pub fn vector(v: &[f64]) -> Vector {
+        Vector::new(v[0], v[1], v[2])
+    }
+
+    pub fn shape(s: &BodySpec) -> Result<Shape, String> {
+        let points = |min: usize| -> Result<Vec<Vector>, String> {
+            if s.points.len() < min {
+                return Err(format!("{} needs at least {min} points, got {}", s.kind, s.points.len()));
+            }
+            s.points.iter().enumerate().map(|(k, p)| len(&format!("points[{k}]"), p, 3).map(|_| vector(p))).collect()
+        };
+        Ok(match s.kind.as_str() {
+            "ball" => {
+                len("size", &s.size, 1)?;
+                Shape::Ball { radius: s.size[0] }
+            }
+            "box" => {
+                len("half_extents", &s.size, 3)?;
+                Shape::Cuboid { half_extents: vector(&s.size) }
+            }
+            "convex" => Shape::ConvexHull { points: points(4)? },
+            "capsule" => {
+                len("size", &s.size, 2)?;
+                Shape::Capsule { half_height: s.size[0], radius: s.size[1] }
+            }
+            "cylinder" => {
+                len("size", &s.size, 2)?;
+                Shape::Cylinder { half_height: s.size[0], radius: s.size[1] }
+            }
+            "dilated_disc" => {
+                len("size", &s.size, 2)?;
+                Shape::DilatedDisc { core_radius: s.size[0], border_radius: s.size[1] }
+            }
+            "mesh" => {
+                let vertices = points(3)?;
+                if let Some(t) = s.triangles.iter().find(|t| t.iter().any(|&i| i as usize >= vertices.len())) {
+                    return Err(format!("triangle {t:?} refers to a vertex outside 0..{}", vertices.len()));
+                }
+                Shape::TriMesh { vertices, indices: s.triangles.clone() }
+            }
+            "half_space" => {
+                len("normal", &s.size, 3)?;
+                Shape::HalfSpace { normal: vector(&s.size) }
+            }
+            k => return Err(format!("a {k} body is not available in 3D")),
+        })
+    }
+
+    pub fn rotation(v: &[f64]) -> Result<Rotation, String> {
+        len("rotation", v, ROTATION_LEN)?;
+        let q = nalgebra::Quaternion::new(v[0], v[1], v[2], v[3]);
+        let n = q.norm();
+        if !(n.is_finite() && n > 0.0) {
+            return Err(format!("a rotation quaternion must be non-zero, got {v:?}"));
+        }
+        Ok(Rotation::from_quaternion(q))
+    }
+
+    pub fn rotation_components(r: &Rotation) -> Vec<f64> {
+        vec![r.w, r.i, r.j, r.k]
+    }
+
+    pub fn angular(name: &str, v: &[f64]) -> Result<AngularVector, String> {
+        len(name, v, 3)?;
+        Ok(AngularVector::new(v[0], v[1], v[2]))
+    }
+}
+
+/// Defines `$Sim` (`BodySimulation{2,3}D`) for the dimension module `$d` with helpers `$h`.
+macro_rules! body_bindings {
+    ($d:ident, $h:ident, $Sim:ident, $sim_name:literal) => {
+        pub mod $d {
+            use super::$h as h;
+            use super::{guarded, len, material_table, BodySpec, MaterialSpec, PairSpec, SettingsSpec};
+            use crate::convert::to_array2;
+            use crate::run::run_detached;
+            use floe_step::$d::body::math::{angular_components, Rotation, Vector, ANGULAR_DIM, DIM};
+            use floe_step::$d::body::{BodySet, BodyShape, Locks, Motion, RigidBody, Trajectory};
+            use floe_step::$d::contact::ContactSettings;
+            use floe_step::$d::DemSimulation;
+            use numpy::{PyArray1, PyArray2};
+            use pyo3::exceptions::PyValueError;
+            use pyo3::prelude::*;
+            use pyo3::types::PyTuple;
+            use std::sync::Arc;
+            use std::time::Instant;
+
+            /// How the body moves; trajectory samples are given as body-frame origins after the
+            /// start pose `(origin, rotation)` at t = 0, and become centres of mass here.
+            fn motion(s: &BodySpec, origin: Vector, rotation: Rotation, local_com: Vector) -> Result<Motion, String> {
+                Ok(match s.motion.as_str() {
+                    "dynamic" => Motion::Dynamic,
+                    "fixed" => Motion::Fixed,
+                    "kinematic" => {
+                        len("velocity", &s.velocity, DIM)?;
+                        Motion::Kinematic {
+                            velocity: h::vector(&s.velocity),
+                            angular_velocity: h::angular("angular_velocity", &s.angular_velocity)?,
+                        }
+                    }
+                    "trajectory" => {
+                        let (times, positions, rotations) =
+                            s.trajectory.as_ref().ok_or("motion 'trajectory' needs a trajectory")?;
+                        if positions.len() != times.len() || rotations.len() != times.len() {
+                            return Err(format!(
+                                "a trajectory needs as many positions ({}) and rotations ({}) as times ({})",
+                                positions.len(),
+                                rotations.len(),
+                                times.len()
+                            ));
+                        }
+                        if let Some(t) = times.first().filter(|t| t.is_nan() || **t <= 0.0) {
+                            return Err(format!("trajectory times must be > 0 (the start pose is at t = 0), got {t}"));
+                        }
+                        let mut t = vec![0.0];
+                        let mut p = vec![origin + rotation * local_com];
+                        let mut r = vec![rotation];
+                        for (k, time) in times.iter().enumerate() {
+                            len(&format!("trajectory positions[{k}]"), &positions[k], DIM)?;
+                            let rk = h::rotation(&rotations[k]).map_err(|e| format!("trajectory sample {k}: {e}"))?;
+                            t.push(*time);
+                            p.push(h::vector(&positions[k]) + rk * local_com);
+                            r.push(rk);
+                        }
+                        Motion::Trajectory(Trajectory::new(t, p, r)?)
+                    }
+                    m => {
+                        return Err(format!("motion must be 'dynamic', 'fixed', 'kinematic' or 'trajectory', got {m:?}"))
+                    }
+                })
+            }
+
+            /// One rigid body from its description.
+            pub fn body(s: &BodySpec) -> Result<RigidBody, String> {
+                len("position", &s.position, DIM)?;
+                let origin = h::vector(&s.position);
+                let rotation = h::rotation(&s.rotation)?;
+                let shape = Arc::new(guarded("building the shape", || BodyShape::new(h::shape(s)?))?);
+                let local_com = shape.unit_mass_properties().map_or(Vector::zeros(), |u| u.local_com);
+                let motion = motion(s, origin, rotation, local_com)?;
+                let dynamic = motion == Motion::Dynamic;
+                let mut b = guarded("computing the mass properties", || {
+                    RigidBody::new(shape, origin, rotation, s.density, s.mass, motion)
+                })?;
+                b.material = s.material;
+                if s.lock_translation.len() != DIM || s.lock_rotation.len() != ANGULAR_DIM {
+                    return Err(format!(
+                        "locks need {DIM} translation and {ANGULAR_DIM} rotation flags, got {} and {}",
+                        s.lock_translation.len(),
+                        s.lock_rotation.len()
+                    ));
+                }
+                let mut locks = Locks::default();
+                locks.translation.copy_from_slice(&s.lock_translation);
+                locks.rotation.copy_from_slice(&s.lock_rotation);
+                b.locks = locks;
+                len("external_force", &s.external_force, DIM)?;
+                b.external_force = h::vector(&s.external_force);
+                b.external_torque = h::angular("external_torque", &s.external_torque)?;
+                if dynamic {
+                    len("velocity", &s.velocity, DIM)?;
+                    let w = h::angular("angular_velocity", &s.angular_velocity)?;
+                    b.set_velocity(h::vector(&s.velocity), w);
+                }
+                Ok(b)
+            }
+
+            /// The bodies of a scene under `gravity`; errors name the body.
+            pub fn body_set(gravity: &[f64], bodies: &[BodySpec]) -> Result<BodySet, String> {
+                len("gravity", gravity, DIM)?;
+                let mut set = BodySet::new(h::vector(gravity));
+                for (i, s) in bodies.iter().enumerate() {
+                    set.push(body(s).map_err(|e| format!("body {i} ({}): {e}", s.kind))?);
+                }
+                Ok(set)
+            }
+
+            fn contact_settings(s: &SettingsSpec) -> ContactSettings {
+                let mut c = ContactSettings::default();
+                let hs = &mut c.hard;
+                if let Some(v) = s.max_iterations {
+                    hs.max_iterations = v;
+                }
+                if let Some(v) = s.tolerance {
+                    hs.tolerance = v;
+                }
+                if let Some(v) = s.restitution_threshold {
+                    hs.restitution_threshold = v;
+                }
+                if let Some(v) = s.correction_fraction {
+                    hs.correction_fraction = v;
+                }
+                if let Some(v) = s.slop {
+                    hs.slop = v;
+                }
+                if let Some(v) = s.max_correction {
+                    hs.max_correction = v;
+                }
+                if let Some(v) = s.skin {
+                    c.skin = v;
+                }
+                if let Some(v) = s.steps_per_contact {
+                    c.steps_per_contact = v;
+                }
+                c
+            }
+
+            fn flat<'a>(vs: impl Iterator<Item = &'a Vector>) -> Vec<f64> {
+                vs.flat_map(|v| v.iter().copied()).collect()
+            }
+
+            /// `(n,)` in 2D, `(n, 3)` in 3D.
+            fn angular_array<'py>(py: Python<'py>, values: Vec<f64>) -> PyResult<Bound<'py, PyAny>> {
+                if ANGULAR_DIM == 1 {
+                    Ok(PyArray1::from_vec(py, values).into_any())
+                } else {
+                    Ok(to_array2(py, values, ANGULAR_DIM)?.into_any())
+                }
+            }
+
+            /// Rigid bodies and contacts without fluid (use `floe.BodySimulation`).
+            #[pyclass(name = $sim_name, module = "floe._core")]
+            pub struct $Sim {
+                inner: DemSimulation,
+            }
+
+            #[pymethods]
+            impl $Sim {
+                /// Builds the simulation from checked plain data (see `floe.bodies`).
+                #[new]
+                #[allow(clippy::too_many_arguments)]
+                #[pyo3(signature = (gravity, materials, pairs, bodies, settings, dt, threads))]
+                fn new(
+                    py: Python<'_>,
+                    gravity: Vec<f64>,
+                    materials: Vec<MaterialSpec>,
+                    pairs: Vec<PairSpec>,
+                    bodies: Vec<BodySpec>,
+                    settings: SettingsSpec,
+                    dt: Option<f64>,
+                    threads: usize,
+                ) -> PyResult<Self> {
+                    let built = py.detach(|| -> Result<DemSimulation, String> {
+                        let table = material_table(&materials, &pairs)?;
+                        let set = body_set(&gravity, &bodies)?;
+                        let s = contact_settings(&settings);
+                        guarded("setting up the contacts", || DemSimulation::new(set, table, s, dt, threads))
+                    });
+                    built.map(|inner| Self { inner }).map_err(PyValueError::new_err)
+                }
+
+                /// Number of space dimensions.
+                #[getter]
+                fn dim(&self) -> usize {
+                    DIM
+                }
+                /// Number of bodies.
+                #[getter]
+                fn n_bodies(&self) -> usize {
+                    self.inner.bodies.len()
+                }
+                /// Simulated time [s].
+                #[getter]
+                fn time(&self) -> f64 {
+                    self.inner.time()
+                }
+                /// Completed steps.
+                #[getter]
+                fn steps(&self) -> u64 {
+                    self.inner.steps()
+                }
+                /// Last time step [s] (0 before the first).
+                #[getter]
+                fn last_dt(&self) -> f64 {
+                    self.inner.last_dt()
+                }
+                /// The time step the next step will take [s].
+                #[getter]
+                fn time_step(&self) -> f64 {
+                    self.inner.time_step()
+                }
+                /// Centres of mass (n, dim) [m].
+                #[getter]
+                fn positions<'py>(&self, py: Python<'py>) -> PyResult<Bound<'py, PyArray2<f64>>> {
+                    to_array2(py, flat(self.inner.bodies.bodies.iter().map(|b| &b.state.com)), DIM)
+                }
+                /// Body-frame origins (n, dim) [m].
+                #[getter]
+                fn origins<'py>(&self, py: Python<'py>) -> PyResult<Bound<'py, PyArray2<f64>>> {
+                    let o: Vec<Vector> = self.inner.bodies.bodies.iter().map(|b| b.origin()).collect();
+                    to_array2(py, flat(o.iter()), DIM)
+                }
+                /// Velocities of the centres of mass (n, dim) [m/s].
+                #[getter]
+                fn velocities<'py>(&self, py: Python<'py>) -> PyResult<Bound<'py, PyArray2<f64>>> {
+                    to_array2(py, flat(self.inner.bodies.bodies.iter().map(|b| &b.state.velocity)), DIM)
+                }
+                /// Orientations: angles (n,) in 2D, quaternions [w, x, y, z] (n, 4) in 3D.
+                #[getter]
+                fn rotations<'py>(&self, py: Python<'py>) -> PyResult<Bound<'py, PyAny>> {
+                    let r: Vec<f64> = self
+                        .inner
+                        .bodies
+                        .bodies
+                        .iter()
+                        .flat_map(|b| h::rotation_components(&b.state.rotation))
+                        .collect();
+                    if h::ROTATION_LEN == 1 {
+                        Ok(PyArray1::from_vec(py, r).into_any())
+                    } else {
+                        Ok(to_array2(py, r, h::ROTATION_LEN)?.into_any())
+                    }
+                }
+                /// Angular velocities (world frame): (n,) in 2D, (n, 3) in 3D [rad/s].
+                #[getter]
+                fn angular_velocities<'py>(&self, py: Python<'py>) -> PyResult<Bound<'py, PyAny>> {
+                    let w = self.inner.bodies.bodies.iter().flat_map(|b| angular_components(&b.state.angular_velocity));
+                    angular_array(py, w.collect())
+                }
+                /// Masses (n,) [kg] (kg/m in 2D).
+                #[getter]
+                fn masses<'py>(&self, py: Python<'py>) -> Bound<'py, PyArray1<f64>> {
+                    PyArray1::from_vec(py, self.inner.bodies.bodies.iter().map(|b| b.mass()).collect())
+                }
+                /// Volumes (n,) [m³] (areas in 2D; 0 for walls).
+                #[getter]
+                fn volumes<'py>(&self, py: Python<'py>) -> Bound<'py, PyArray1<f64>> {
+                    PyArray1::from_vec(py, self.inner.bodies.bodies.iter().map(|b| b.mass_properties.volume).collect())
+                }
+                /// Kinetic energies (n,) [J] (J/m in 2D).
+                #[getter]
+                fn kinetic_energies<'py>(&self, py: Python<'py>) -> Bound<'py, PyArray1<f64>> {
+                    PyArray1::from_vec(py, self.inner.bodies.bodies.iter().map(|b| b.kinetic_energy()).collect())
+                }
+                /// Contact force on every body (n, dim), averaged over the last step [N].
+                #[getter]
+                fn contact_forces<'py>(&self, py: Python<'py>) -> PyResult<Bound<'py, PyArray2<f64>>> {
+                    to_array2(py, flat(self.inner.contact_loads().iter().map(|l| &l.force)), DIM)
+                }
+                /// Contact torque about every body's centre of mass, averaged over the last step:
+                /// (n,) in 2D, (n, 3) in 3D [N·m].
+                #[getter]
+                fn contact_torques<'py>(&self, py: Python<'py>) -> PyResult<Bound<'py, PyAny>> {
+                    let t = self.inner.contact_loads().iter().flat_map(|l| angular_components(&l.torque));
+                    angular_array(py, t.collect())
+                }
+                /// Contacts of the last step as arrays (a, b, point, normal, normal_force,
+                /// tangential_force, overlap).
+                fn contacts<'py>(&self, py: Python<'py>) -> PyResult<Bound<'py, PyTuple>> {
+                    let r = self.inner.contact_records();
+                    let a = PyArray1::from_vec(py, r.iter().map(|c| c.a).collect());
+                    let b = PyArray1::from_vec(py, r.iter().map(|c| c.b).collect());
+                    let point = to_array2(py, flat(r.iter().map(|c| &c.point)), DIM)?;
+                    let normal = to_array2(py, flat(r.iter().map(|c| &c.normal)), DIM)?;
+                    let fnormal = PyArray1::from_vec(py, r.iter().map(|c| c.normal_force).collect());
+                    let ft = to_array2(py, flat(r.iter().map(|c| &c.tangential_force)), DIM)?;
+                    let overlap = PyArray1::from_vec(py, r.iter().map(|c| c.overlap).collect());
+                    PyTuple::new(
+                        py,
+                        [
+                            a.into_any(),
+                            b.into_any(),
+                            point.into_any(),
+                            normal.into_any(),
+                            fnormal.into_any(),
+                            ft.into_any(),
+                            overlap.into_any(),
+                        ],
+                    )
+                }
+                /// The deepest overlap between two bodies (not both fixed) as (a, b, overlap /
+                /// size of the smaller), or None.
+                fn deepest_overlap(&mut self, py: Python<'_>) -> PyResult<Option<(u32, u32, f64)>> {
+                    let sim = &mut self.inner;
+                    py.detach(|| guarded("the overlap check", || Ok(sim.deepest_overlap())))
+                        .map_err(PyValueError::new_err)
+                }
+                /// Advances to time `t_end` without the GIL (Ctrl-C raises KeyboardInterrupt
+                /// between 0.2 s slices); the last step is shortened to land on `t_end`. The steps
+                /// taken do not depend on the slicing.
+                fn advance(&mut self, py: Python<'_>, t_end: f64) -> PyResult<()> {
+                    if !t_end.is_finite() {
+                        return Err(PyValueError::new_err(format!("t_end must be finite, got {t_end}")));
+                    }
+                    let sim = &mut self.inner;
+                    run_detached(py, |slice| {
+                        let start = Instant::now();
+                        loop {
+                            let t = sim.time();
+                            if t >= t_end * (1.0 - 1e-14) {
+                                return Ok(true);
+                            }
+                            if t + sim.time_step() < t_end {
+                                sim.step()?;
+                            } else {
+                                sim.advance_to(t_end)?;
+                            }
+                            if start.elapsed() >= slice {
+                                return Ok(false);
+                            }
+                        }
+                    })
+                }
+                /// Takes exactly `n` steps without the GIL.
+                fn step(&mut self, py: Python<'_>, n: u64) -> PyResult<()> {
+                    let sim = &mut self.inner;
+                    let mut left = n;
+                    run_detached(py, |slice| {
+                        let start = Instant::now();
+                        while left > 0 {
+                            sim.step()?;
+                            left -= 1;
+                            if start.elapsed() >= slice {
+                                break;
+                            }
+                        }
+                        Ok(left == 0)
+                    })
+                }
+            }
+        }
+        pub use $d::$Sim;
+    };
+}
+
+body_bindings!(d2, dim2, BodySimulation2D, "BodySimulation2D");
+body_bindings!(d3, dim3, BodySimulation3D, "BodySimulation3D");
