@@ -1,4 +1,5 @@
-"""Type stubs of the compiled module (use the wrappers in floe.scene and floe.simulation)."""
+"""Type stubs of the compiled module (use the wrappers in floe.scene, floe.simulation and
+floe.bodies)."""
 
 import numpy as np
 import numpy.typing as npt
@@ -109,3 +110,50 @@ def mesh_elements(
 def mesh_signed_volume(
     vertices: npt.NDArray[np.float64], triangles: npt.NDArray[np.int64]
 ) -> float: ...
+
+class _BodySimulation:
+    """Rigid bodies and contacts without fluid (use floe.BodySimulation)."""
+
+    def __init__(
+        self,
+        gravity: list[float],
+        materials: list[tuple[float, float, float, str]],
+        pairs: list[tuple[int, int, float, float, float, str]],
+        bodies: list[dict[str, object]],
+        settings: dict[str, float | int | None],
+        dt: float | None,
+        threads: int,
+    ) -> None: ...
+    dim: int
+    n_bodies: int
+    time: float
+    steps: int
+    last_dt: float
+    time_step: float
+    positions: npt.NDArray[np.float64]
+    origins: npt.NDArray[np.float64]
+    velocities: npt.NDArray[np.float64]
+    rotations: npt.NDArray[np.float64]
+    angular_velocities: npt.NDArray[np.float64]
+    masses: npt.NDArray[np.float64]
+    volumes: npt.NDArray[np.float64]
+    kinetic_energies: npt.NDArray[np.float64]
+    contact_forces: npt.NDArray[np.float64]
+    contact_torques: npt.NDArray[np.float64]
+    def contacts(
+        self,
+    ) -> tuple[
+        npt.NDArray[np.uint32],
+        npt.NDArray[np.uint32],
+        npt.NDArray[np.float64],
+        npt.NDArray[np.float64],
+        npt.NDArray[np.float64],
+        npt.NDArray[np.float64],
+        npt.NDArray[np.float64],
+    ]: ...
+    def deepest_overlap(self) -> tuple[int, int, float] | None: ...
+    def advance(self, t_end: float) -> None: ...
+    def step(self, n: int) -> None: ...
+
+class BodySimulation2D(_BodySimulation): ...
+class BodySimulation3D(_BodySimulation): ...

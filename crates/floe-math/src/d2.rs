@@ -154,3 +154,19 @@ impl FiniteAll for Vector {
         self.iter().all(|c| c.is_finite())
     }
 }
+
+/// An angular vector from a slice of exactly [`ANGULAR_DIM`] numbers.
+#[inline]
+pub fn angular_from_slice(v: &[f64]) -> AngularVector {
+    v[0]
+}
+
+/// Inverse of an inertia (zero for a zero inertia: such a body does not turn).
+#[inline]
+pub fn inertia_inverse(inertia: &AngularInertia) -> AngularInertia {
+    if *inertia > 0.0 {
+        1.0 / inertia
+    } else {
+        0.0
+    }
+}

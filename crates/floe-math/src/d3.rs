@@ -162,3 +162,15 @@ impl FiniteAll for Vector {
         self.iter().all(|c| c.is_finite())
     }
 }
+
+/// An angular vector from a slice of exactly [`ANGULAR_DIM`] numbers.
+#[inline]
+pub fn angular_from_slice(v: &[f64]) -> AngularVector {
+    AngularVector::new(v[0], v[1], v[2])
+}
+
+/// Inverse of an inertia tensor (zero for a singular one: such a body does not turn).
+#[inline]
+pub fn inertia_inverse(inertia: &AngularInertia) -> AngularInertia {
+    inertia.try_inverse().unwrap_or_else(AngularInertia::zeros)
+}

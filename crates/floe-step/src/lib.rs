@@ -16,6 +16,8 @@ macro_rules! dimension_modules {
     () => {
         #[path = "../shared/dem.rs"]
         pub mod dem;
+        #[path = "../shared/dem_presets.rs"]
+        pub mod dem_presets;
         #[path = "../shared/fill.rs"]
         pub mod fill;
         #[path = "../shared/scene.rs"]

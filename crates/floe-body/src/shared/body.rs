@@ -3,7 +3,7 @@
 use super::mass::MassProperties;
 use super::math::{
     angular_cross, angular_dot, angular_zero, gyroscopic, inertia_apply, inertia_solve_locked, lock_angular, moment,
-    world_inertia, AngularInertia, AngularVector, Rotation, Vector, ANGULAR_DIM, DIM,
+    inertia_inverse, world_inertia, AngularInertia, AngularVector, Rotation, Vector, ANGULAR_DIM, DIM,
 };
 use super::motion::Motion;
 use super::parry::math::Pose;
@@ -61,6 +61,8 @@ pub struct RigidBody {
     pub external_force: Vector,
     /// Constant external torque about the centre of mass, N·m.
     pub external_torque: AngularVector,
+    /// Inverse of the inertia in the body frame (kept so that no stage inverts a matrix).
+    inverse_inertia: AngularInertia,
 }
 
 impl RigidBody {
@@ -105,6 +107,7 @@ impl RigidBody {
             return Err(format!("the position of a body must be finite, got {:?}", origin.as_slice()));
         }
         let com = origin + rotation * props.local_com;
+        let inverse_inertia = inertia_inverse(&props.inertia);
         let (velocity, angular_velocity) = match &motion {
             Motion::Kinematic { velocity, angular_velocity } => (*velocity, *angular_velocity),
             _ => (Vector::zeros(), angular_zero()),
@@ -118,6 +121,7 @@ impl RigidBody {
             locks: Locks::default(),
             external_force: Vector::zeros(),
             external_torque: angular_zero(),
+            inverse_inertia,
         })
     }
 
@@ -161,6 +165,17 @@ impl RigidBody {
         world_inertia(&self.state.rotation, &self.mass_properties.inertia)
     }
 
+    /// `I_world⁻¹ x` with locked rotations zero (a product with the stored inverse when
+    /// nothing is locked).
+    #[inline]
+    pub fn solve_angular(&self, x: &AngularVector) -> AngularVector {
+        if self.locks.rotation.iter().any(|&l| l) {
+            inertia_solve_locked(&self.world_inertia(), x, &self.locks.rotation)
+        } else {
+            inertia_apply(&world_inertia(&self.state.rotation, &self.inverse_inertia), x)
+        }
+    }
+
     /// Velocity of the material point at `point`: `v + ω × (point − com)` (4.3).
     #[inline]
     pub fn velocity_at(&self, point: &Vector) -> Vector {
@@ -173,10 +188,9 @@ impl RigidBody {
         if !self.is_dynamic() {
             return (Vector::zeros(), angular_zero());
         }
-        let inertia = self.world_inertia();
         let w = self.state.angular_velocity;
-        let rhs = torque - gyroscopic(&inertia, &w);
-        (self.locks.linear(&(force / self.mass())), inertia_solve_locked(&inertia, &rhs, &self.locks.rotation))
+        let rhs = torque - gyroscopic(&self.world_inertia(), &w);
+        (self.locks.linear(&(force / self.mass())), self.solve_angular(&rhs))
     }
 
     /// `n · K n` for the impulse response `K` of the point at `point` in direction `n`: the
@@ -189,7 +203,7 @@ impl RigidBody {
         let r = point - self.state.com;
         let rn = moment(&r, n);
         let linear = self.locks.linear(n).dot(n) / self.mass();
-        let angular = inertia_solve_locked(&self.world_inertia(), &rn, &self.locks.rotation);
+        let angular = self.solve_angular(&rn);
         linear + angular_dot(&rn, &angular)
     }
 
@@ -200,9 +214,8 @@ impl RigidBody {
             return;
         }
         let r = point - self.state.com;
-        let inertia = self.world_inertia();
         self.state.velocity += self.locks.linear(&(j / self.mass()));
-        self.state.angular_velocity += inertia_solve_locked(&inertia, &moment(&r, j), &self.locks.rotation);
+        self.state.angular_velocity += self.solve_angular(&moment(&r, j));
     }
 
     /// Kinetic energy `½ m v² + ½ ω·Iω`, J.

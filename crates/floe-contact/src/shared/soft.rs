@@ -108,10 +108,54 @@ pub fn evaluate_pair(pair: &mut SoftPair, bodies: &[RigidBody], stage: usize, dt
     Some(PairForce { point, normal, normal_force, tangential_force, overlap })
 }
 
-/// Evaluates every pair (in parallel) and adds the forces and torques to `loads`; returns the
-/// per-pair forces (`None` where not touching) in pair order.
+/// For each body, the soft pairs it belongs to (compressed rows: `entries[offsets[i]..offsets[i+1]]`
+/// holds `2·pair + 1` where the body is the pair's `b`, `2·pair` where it is `a`), so that the
+/// forces are gathered per body in parallel and in a fixed order.
+#[derive(Clone, Debug, Default)]
+pub struct Incidence {
+    offsets: Vec<u32>,
+    entries: Vec<u32>,
+}
+
+impl Incidence {
+    /// The incidence of `pairs` among `bodies` bodies.
+    pub fn build(&mut self, pairs: &[SoftPair], bodies: usize) {
+        self.offsets.clear();
+        self.offsets.resize(bodies + 1, 0);
+        for p in pairs {
+            self.offsets[p.a as usize + 1] += 1;
+            self.offsets[p.b as usize + 1] += 1;
+        }
+        for i in 0..bodies {
+            self.offsets[i + 1] += self.offsets[i];
+        }
+        let mut fill: Vec<u32> = self.offsets[..bodies].to_vec();
+        self.entries.clear();
+        self.entries.resize(2 * pairs.len(), 0);
+        for (k, p) in pairs.iter().enumerate() {
+            let k = k as u32;
+            self.entries[fill[p.a as usize] as usize] = 2 * k;
+            fill[p.a as usize] += 1;
+            self.entries[fill[p.b as usize] as usize] = 2 * k + 1;
+            fill[p.b as usize] += 1;
+        }
+    }
+
+    fn of(&self, body: usize) -> &[u32] {
+        match (self.offsets.get(body), self.offsets.get(body + 1)) {
+            (Some(&lo), Some(&hi)) => &self.entries[lo as usize..hi as usize],
+            _ => &[],
+        }
+    }
+}
+
+/// Evaluates every pair and adds the forces and torques to `loads`, both in parallel (pairs,
+/// then bodies through `incidence`); leaves the per-pair forces (`None` where not touching)
+/// in `forces`, in pair order.
+#[allow(clippy::too_many_arguments)]
 pub fn soft_loads(
     pairs: &mut [SoftPair],
+    incidence: &Incidence,
     bodies: &[RigidBody],
     stage: usize,
     dt: f64,
@@ -121,15 +165,18 @@ pub fn soft_loads(
 ) {
     forces.clear();
     pairs.par_iter_mut().map(|p| evaluate_pair(p, bodies, stage, dt, weight)).collect_into_vec(forces);
-    for (p, f) in pairs.iter().zip(forces.iter()) {
-        let Some(f) = f else { continue };
-        let force_b = f.normal * f.normal_force + f.tangential_force;
-        let (a, b) = (p.a as usize, p.b as usize);
-        let torque_a: AngularVector = moment(&(f.point - bodies[a].state.com), &(-force_b));
-        let torque_b: AngularVector = moment(&(f.point - bodies[b].state.com), &force_b);
-        loads[a].force -= force_b;
-        loads[a].torque += torque_a;
-        loads[b].force += force_b;
-        loads[b].torque += torque_b;
-    }
+    let forces: &[Option<PairForce>] = forces;
+    loads.par_iter_mut().enumerate().with_min_len(256).for_each(|(i, load)| {
+        let com = bodies[i].state.com;
+        for &e in incidence.of(i) {
+            let Some(f) = &forces[(e >> 1) as usize] else { continue };
+            let mut force = f.normal * f.normal_force + f.tangential_force;
+            if e & 1 == 0 {
+                force = -force;
+            }
+            let torque: AngularVector = moment(&(f.point - com), &force);
+            load.force += force;
+            load.torque += torque;
+        }
+    });
 }

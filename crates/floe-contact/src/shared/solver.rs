@@ -11,7 +11,7 @@ use super::broad_phase::{Aabb, BroadPhase};
 use super::geometry::{manifold_contacts, ManifoldScratch};
 use super::hard::{resolve_impulses, HardSettings, ImpulsePoint, SolveReport};
 use super::math::{angular_zero, AngularVector, Rotation, Vector, DIM};
-use super::soft::{soft_loads, PairForce, SoftPair};
+use super::soft::{soft_loads, Incidence, PairForce, SoftPair};
 use crate::material::{contact_time, ContactModel, MaterialTable, SpringDashpot};
 use rayon::prelude::*;
 
@@ -64,6 +64,7 @@ pub struct ContactSolver {
     boxes: Vec<Aabb>,
     candidates: Vec<(u32, u32)>,
     soft_pairs: Vec<SoftPair>,
+    incidence: Incidence,
     soft_forces: Vec<Option<PairForce>>,
     soft_average: Vec<(f64, Vector)>,
     built_at: Vec<(Vector, Rotation)>,
@@ -120,6 +121,8 @@ impl ContactSolver {
             return Err(format!("body {i} has material {} but {} are defined", b.material, materials.len()));
         }
         let moving = bodies.bodies.iter().any(|b| b.is_dynamic());
+        let all_soft = (0..materials.len())
+            .all(|a| (0..materials.len()).all(|b| materials.pair(a, b).model == ContactModel::Soft));
         let soft_possible = moving && materials.any_soft() && bodies.bodies.iter().any(is_soft_shape);
         let smallest_soft = bodies
             .bodies
@@ -134,12 +137,13 @@ impl ContactSolver {
             boxes: Vec::new(),
             candidates: Vec::new(),
             soft_pairs: Vec::new(),
+            incidence: Incidence::default(),
             soft_forces: Vec::new(),
             soft_average: Vec::new(),
             built_at: Vec::new(),
             skin: if smallest_soft.is_finite() { settings.skin * smallest_soft } else { 0.0 },
             soft_possible,
-            hard_possible: moving,
+            hard_possible: moving && (!all_soft || bodies.bodies.iter().any(|b| b.is_dynamic() && !is_soft_shape(b))),
             hard_points: Vec::new(),
             records: Vec::new(),
             contact_loads: vec![Load::default(); bodies.len()],
@@ -262,6 +266,12 @@ impl ContactSolver {
             if !(ba.is_dynamic() || bb.is_dynamic()) || !self.pair_is_soft(ba, bb) {
                 continue;
             }
+            if let (Some(ra), Some(rb)) = (ba.shape.ball_radius(), bb.shape.ball_radius()) {
+                let reach = ra + rb + skin;
+                if (ba.state.com - bb.state.com).norm_squared() > reach * reach {
+                    continue;
+                }
+            }
             while old_iter.peek().is_some_and(|p| (p.a, p.b) < (a, b)) {
                 old_iter.next();
             }
@@ -282,6 +292,7 @@ impl ContactSolver {
                 },
             });
         }
+        self.incidence.build(&self.soft_pairs, bodies.len());
         self.built_at.clear();
         self.built_at.extend(bodies.iter().map(|b| (b.state.com, b.state.rotation)));
     }
@@ -299,14 +310,14 @@ impl ContactSolver {
             self.soft_average.clear();
             self.soft_average.resize(self.soft_pairs.len(), (0.0, Vector::zeros()));
         }
-        soft_loads(&mut self.soft_pairs, bodies, stage, dt, weight, &mut self.soft_forces, loads);
+        soft_loads(&mut self.soft_pairs, &self.incidence, bodies, stage, dt, weight, &mut self.soft_forces, loads);
         let w = STAGE_WEIGHTS[stage.min(2)];
-        for (avg, f) in self.soft_average.iter_mut().zip(&self.soft_forces) {
+        self.soft_average.par_iter_mut().zip(self.soft_forces.par_iter()).with_min_len(1024).for_each(|(avg, f)| {
             if let Some(f) = f {
                 avg.0 += w * f.normal_force;
                 avg.1 += f.tangential_force * w;
             }
-        }
+        });
         if stage == 2 {
             self.records.clear();
             for (p, (f, avg)) in self.soft_pairs.iter().zip(self.soft_forces.iter().zip(&self.soft_average)) {
