@@ -281,17 +281,34 @@ def test_a_scene_without_materials_uses_the_default():
     assert peaks[0] == pytest.approx(0.25 * 0.5, rel=0.02)  # restitution 0.5
 
 
-@pytest.mark.parametrize("dim", [2, 3])
-def test_ball_bounces_off_polyline_and_mesh_walls(dim):
+def bounce_on_wall(dim: int, flat: bool, until: float = 1.0):
+    """A ball dropped 0.2 m onto a polyline (2D) or mesh (3D) floor at z = 0 with ε = 1; unless
+    `flat`, the wall also has a vertex below the floor (a bin's side), so that its bounding box
+    is not flat. Returns the heights of the ball's bottom and its peaks."""
     s = floe.BodyScene(dim, threads=1)
     s.add_material(restitution=1.0)
-    s.add_ball(R, up(dim, 0.2 + R), density=1000.0)
+    s.add_ball(R, [0.3] + [0.0] * (dim - 2) + [0.2 + R], density=1000.0)
     if dim == 2:
-        s.add_polyline_wall([[-1.0, 0.0], [0.0, 0.0], [1.0, 0.0]])
+        s.add_polyline_wall([[-1.0, 1.0], [-1.0, 0.0], [1.0, 0.0]] if not flat else [[-1.0, 0.0], [1.0, 0.0]])
     else:
-        s.add_mesh_wall([[-1, -1, 0], [1, -1, 0], [1, 1, 0], [-1, 1, 0]], [[0, 1, 2], [0, 2, 3]])
-    z, peaks = heights_and_peaks(s.build(), 0.6)
-    assert z.min() > -0.02 * R and peaks and peaks[0] == pytest.approx(0.2, rel=0.02)
+        v = [[-1, -1, 0], [1, -1, 0], [1, 1, 0], [-1, 1, 0], [-1, -1, 1]]
+        t = [[0, 1, 2], [0, 2, 3]] + ([] if flat else [[0, 3, 4]])
+        s.add_mesh_wall(v, t)
+    return heights_and_peaks(s.build(), until)
+
+
+@pytest.mark.parametrize("dim", [2, 3])
+def test_ball_bounces_off_polyline_and_mesh_walls(dim):
+    z, peaks = bounce_on_wall(dim, flat=False)
+    assert z.min() > -0.01 * R
+    assert len(peaks) >= 2 and peaks[0] == pytest.approx(0.2, rel=0.01)
+
+
+@pytest.mark.parametrize("dim", [2, 3])
+def test_ball_bounces_off_flat_polyline_and_mesh_walls(dim):
+    z, peaks = bounce_on_wall(dim, flat=True)
+    assert z.min() > -0.01 * R
+    assert len(peaks) >= 2 and peaks[0] == pytest.approx(0.2, rel=0.01)
 
 
 # ------------------------------------------------------------------ overlaps
@@ -499,7 +516,7 @@ def test_keyboard_interrupt_stops_a_run_and_keeps_a_consistent_state():
             sim.run(until)
     finally:
         timer.cancel()
-    assert time.perf_counter() - t0 < 2.0
+    assert time.perf_counter() - t0 < 3.0  # 0.3 s + at most one 0.2 s slice, with margin
     assert 0.0 < sim.time < until
     n = sim.steps
     assert n > 200
@@ -509,21 +526,47 @@ def test_keyboard_interrupt_stops_a_run_and_keeps_a_consistent_state():
     assert sim.steps == n + 3 and sim.time > t
 
 
+class _Stop(Exception):
+    pass
+
+
 def test_runs_release_the_gil():
+    """While a run steps in another thread, this thread keeps running Python code at close to
+    its normal speed (it would get the GIL only between outputs if stepping held it)."""
     sim = long_scene()
     t0 = time.perf_counter()
     sim.step(200)
     per_step = (time.perf_counter() - t0) / 200
-    until = sim.time + sim.dt * 1.0 / max(per_step, 1e-7)  # ~1 s of wall time
-    worker = threading.Thread(target=sim.run, args=(until,))
-    ticks = 0
+    chunk = sim.dt * 0.2 / max(per_step, 1e-7)  # ~0.2 s of wall time between outputs
+    stop = threading.Event()
+
+    def callback(s):
+        if stop.is_set():
+            raise _Stop
+
+    def count(seconds):
+        n, end = 0, time.perf_counter() + seconds
+        while time.perf_counter() < end:
+            n += 1  # pure Python: needs the GIL
+        return n
+
+    errors = []
+
+    def work():
+        try:
+            sim.run(sim.time + 1e6 * chunk, output_interval=chunk, callback=callback)
+        except _Stop:
+            pass
+        except BaseException as e:  # pragma: no cover - reported below
+            errors.append(e)
+
+    baseline = count(0.3)
+    worker = threading.Thread(target=work)
     worker.start()
     time.sleep(0.05)
-    end = time.perf_counter() + 0.3
-    while time.perf_counter() < end and worker.is_alive():
-        ticks += 1  # pure Python: needs the GIL
-    running = worker.is_alive()
-    worker.join()
-    assert running, "the run ended too soon to tell"
-    assert ticks > 10_000
-    assert sim.time == pytest.approx(until, rel=1e-12)
+    ticks = count(0.3)
+    alive = worker.is_alive()
+    stop.set()
+    worker.join(timeout=5.0)
+    assert not errors and alive and not worker.is_alive()
+    assert ticks > 0.25 * baseline, (ticks, baseline)

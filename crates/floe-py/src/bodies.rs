@@ -97,18 +97,31 @@ fn len(name: &str, v: &[f64], n: usize) -> Result<(), String> {
     Ok(())
 }
 
+fn panic_message(payload: &(dyn std::any::Any + Send)) -> String {
+    payload
+        .downcast_ref::<&str>()
+        .map(|s| s.to_string())
+        .or_else(|| payload.downcast_ref::<String>().cloned())
+        .unwrap_or_else(|| "unknown panic".into())
+}
+
 /// Runs `f`, turning a panic inside it (parry on degenerate geometry) into an error message.
 fn guarded<T>(what: &str, f: impl FnOnce() -> Result<T, String>) -> Result<T, String> {
     match std::panic::catch_unwind(std::panic::AssertUnwindSafe(f)) {
         Ok(r) => r,
-        Err(payload) => {
-            let msg = payload
-                .downcast_ref::<&str>()
-                .map(|s| s.to_string())
-                .or_else(|| payload.downcast_ref::<String>().cloned())
-                .unwrap_or_else(|| "unknown panic".into());
-            Err(format!("{what} failed inside the geometry library: {msg}"))
-        }
+        Err(payload) => Err(format!("{what} failed inside the geometry library: {}", panic_message(&*payload))),
+    }
+}
+
+/// Runs a stepping call, turning a panic inside the solver into `floe.SimulationError` (an
+/// ordinary exception, unlike PyO3's `PanicException`).
+fn stepping(f: impl FnOnce() -> PyResult<()>) -> PyResult<()> {
+    match std::panic::catch_unwind(std::panic::AssertUnwindSafe(f)) {
+        Ok(r) => r,
+        Err(payload) => Err(crate::SimulationError::new_err(format!(
+            "internal error in the body solver ({}); the body state may be inconsistent",
+            panic_message(&*payload)
+        ))),
     }
 }
 
@@ -249,7 +262,7 @@ macro_rules! body_bindings {
     ($d:ident, $h:ident, $Sim:ident, $sim_name:literal) => {
         pub mod $d {
             use super::$h as h;
-            use super::{guarded, len, material_table, BodySpec, MaterialSpec, PairSpec, SettingsSpec};
+            use super::{guarded, len, material_table, stepping, BodySpec, MaterialSpec, PairSpec, SettingsSpec};
             use crate::convert::to_array2;
             use crate::run::run_detached;
             use floe_step::$d::body::math::{angular_components, Rotation, Vector, ANGULAR_DIM, DIM};
@@ -571,38 +584,24 @@ macro_rules! body_bindings {
                         return Err(PyValueError::new_err(format!("t_end must be finite, got {t_end}")));
                     }
                     let sim = &mut self.inner;
-                    run_detached(py, |slice| {
-                        let start = Instant::now();
-                        loop {
-                            let t = sim.time();
-                            if t >= t_end * (1.0 - 1e-14) {
-                                return Ok(true);
-                            }
-                            if t + sim.time_step() < t_end {
-                                sim.step()?;
-                            } else {
-                                sim.advance_to(t_end)?;
-                            }
-                            if start.elapsed() >= slice {
-                                return Ok(false);
-                            }
-                        }
-                    })
+                    stepping(|| run_detached(py, |slice| sim.advance_for(t_end, slice)))
                 }
                 /// Takes exactly `n` steps without the GIL.
                 fn step(&mut self, py: Python<'_>, n: u64) -> PyResult<()> {
                     let sim = &mut self.inner;
                     let mut left = n;
-                    run_detached(py, |slice| {
-                        let start = Instant::now();
-                        while left > 0 {
-                            sim.step()?;
-                            left -= 1;
-                            if start.elapsed() >= slice {
-                                break;
+                    stepping(|| {
+                        run_detached(py, |slice| {
+                            let start = Instant::now();
+                            while left > 0 {
+                                sim.step()?;
+                                left -= 1;
+                                if start.elapsed() >= slice {
+                                    break;
+                                }
                             }
-                        }
-                        Ok(left == 0)
+                            Ok(left == 0)
+                        })
                     })
                 }
             }

@@ -119,6 +119,11 @@ impl BodyShape {
                 inertia: mp.principal_inertia(),
             }
         });
+        if let Some(u) = &unit {
+            if !(u.volume.is_finite() && u.volume > 0.0) {
+                return Err(format!("the shape has no area ({}): are its points collinear?", u.volume));
+            }
+        }
         let shape = match shape {
             Shape::HalfSpace { normal } => Shape::HalfSpace { normal: normal.normalize() },
             s => s,
@@ -167,8 +172,13 @@ impl BodyShape {
         (from_parry(b.mins), from_parry(b.maxs))
     }
 
-    /// Smallest size of the shape (diameter, thickness or shortest edge), for tolerances.
+    /// Smallest size of the shape (diameter, thickness or shortest edge), for tolerances;
+    /// infinite for walls without volume (meshes, polylines, half-spaces), so that a contact's
+    /// tolerances come from the body that touches them.
     pub fn characteristic_size(&self) -> f64 {
+        if self.unit.is_none() {
+            return f64::INFINITY;
+        }
         match &self.shape {
             Shape::Ball { radius } => 2.0 * radius,
             Shape::Cuboid { half_extents } => 2.0 * half_extents.min(),

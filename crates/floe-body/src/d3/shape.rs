@@ -181,6 +181,9 @@ impl BodyShape {
             }
             _ => {
                 let volume = parry.mass_properties(1.0).mass();
+                if !(volume.is_finite() && volume > 0.0) {
+                    return Err(format!("the shape has no volume ({volume}): are its points coplanar?"));
+                }
                 Some(unit_from_parry(&parry, volume, offset))
             }
         };
@@ -235,8 +238,13 @@ impl BodyShape {
         (from_parry(b.mins), from_parry(b.maxs))
     }
 
-    /// Smallest size of the shape (diameter, thickness or shortest edge), for tolerances.
+    /// Smallest size of the shape (diameter, thickness or shortest edge), for tolerances;
+    /// infinite for walls without volume (meshes, polylines, half-spaces), so that a contact's
+    /// tolerances come from the body that touches them.
     pub fn characteristic_size(&self) -> f64 {
+        if self.unit.is_none() {
+            return f64::INFINITY;
+        }
         match &self.shape {
             Shape::Ball { radius } => 2.0 * radius,
             Shape::Cuboid { half_extents } => 2.0 * half_extents.min(),

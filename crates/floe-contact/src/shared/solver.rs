@@ -87,6 +87,9 @@ fn bounding_radius(body: &RigidBody) -> f64 {
     if body.motion == super::body::Motion::Fixed {
         return 0.0;
     }
+    if let Some(r) = body.shape.ball_radius() {
+        return r;
+    }
     let (lo, hi) = body.shape.aabb(&body.origin(), &body.state.rotation);
     let c = body.state.com;
     let mut r2: f64 = 0.0;

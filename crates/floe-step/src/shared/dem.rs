@@ -155,6 +155,28 @@ impl DemSimulation {
         Ok(())
     }
 
+    /// Steps towards `time` for at most `budget` of wall time (the last step is shortened to
+    /// land on it); returns whether `time` was reached. The steps taken do not depend on the
+    /// budget, so a run cut into slices is the same run.
+    pub fn advance_for(&mut self, time: f64, budget: std::time::Duration) -> Result<bool, StepError> {
+        let pool = self.pool.clone();
+        let start = std::time::Instant::now();
+        pool.install(|| {
+            while self.time < time * (1.0 - 1e-14) {
+                if start.elapsed() > budget {
+                    return Ok(false);
+                }
+                self.step_inner(Some(time - self.time))?;
+            }
+            Ok(true)
+        })
+    }
+
+    /// Worker threads of this simulation.
+    pub fn threads(&self) -> usize {
+        self.pool.current_num_threads()
+    }
+
     /// Steps until `time` (the last step is shortened to land on it).
     pub fn advance_to(&mut self, time: f64) -> Result<(), StepError> {
         let pool = self.pool.clone();
