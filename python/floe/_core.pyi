@@ -140,6 +140,8 @@ class _BodySimulation:
     kinetic_energies: npt.NDArray[np.float64]
     contact_forces: npt.NDArray[np.float64]
     contact_torques: npt.NDArray[np.float64]
+    contact_impulses: npt.NDArray[np.float64]
+    peak_overlap: float
     def contacts(
         self,
     ) -> tuple[

@@ -631,6 +631,13 @@ class BodySimulation:
     kinetic_energies = property(lambda self: self._core.kinetic_energies, doc="(n,) kinetic energies [J].")
     contact_forces = property(lambda self: self._core.contact_forces,
                               doc="(n, dim) contact force on every body, averaged over the last step [N].")
+    contact_impulses = property(lambda self: self._core.contact_impulses,
+                                doc="Contact impulse ∫F dt each body received since the start, (n, dim) "
+                                    "[N·s]; the mean contact force over an interval is the difference of two "
+                                    "readings divided by its length.")
+    peak_overlap = property(lambda self: self._core.peak_overlap,
+                            doc="Largest overlap of any contact since the start, over the size of the "
+                                "smaller body (diameter of a sphere, thickness of a dilated disc).")
     contact_torques = property(lambda self: self._core.contact_torques,
                                doc="Contact torque about every centre of mass, last-step average: "
                                    "(n,) in 2D, (n, 3) in 3D [N·m].")

@@ -43,4 +43,5 @@ pub mod d3 {
     pub use floe_body::d3 as body;
     pub use floe_math::d3 as math;
     dimension_modules!();
+    pub mod disc_contact;
 }

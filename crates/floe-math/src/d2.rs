@@ -170,3 +170,16 @@ pub fn inertia_inverse(inertia: &AngularInertia) -> AngularInertia {
         0.0
     }
 }
+
+/// The "matrix" (a scalar in 2D) of a linear map of angular vectors from its image of the
+/// unit vector (for instance a locked world inverse inertia, from `I_world⁻¹ 1`).
+#[inline]
+pub fn angular_matrix(map: impl Fn(&AngularVector) -> AngularVector) -> AngularInertia {
+    map(&1.0)
+}
+
+/// The scalar `I` when an inertia is the same about every axis (always, in 2D).
+#[inline]
+pub fn isotropic_scalar(inertia: &AngularInertia) -> Option<f64> {
+    Some(*inertia)
+}

@@ -174,3 +174,18 @@ pub fn angular_from_slice(v: &[f64]) -> AngularVector {
 pub fn inertia_inverse(inertia: &AngularInertia) -> AngularInertia {
     inertia.try_inverse().unwrap_or_else(AngularInertia::zeros)
 }
+
+/// The matrix of a linear map of angular vectors from its images of the unit vectors (for
+/// instance a locked world inverse inertia, from `I_world⁻¹ e_k`).
+#[inline]
+pub fn angular_matrix(map: impl Fn(&AngularVector) -> AngularVector) -> AngularInertia {
+    AngularInertia::from_columns(&[map(&AngularVector::x()), map(&AngularVector::y()), map(&AngularVector::z())])
+}
+
+/// The scalar `I` when an inertia tensor is `I·1` (to 1e-12 relative), else `None`.
+#[inline]
+pub fn isotropic_scalar(inertia: &AngularInertia) -> Option<f64> {
+    let i = inertia.trace() / 3.0;
+    let deviation = (inertia - AngularInertia::identity() * i).abs().max();
+    (deviation <= 1e-12 * i.abs()).then_some(i)
+}

@@ -538,6 +538,16 @@ macro_rules! body_bindings {
                 fn contact_forces<'py>(&self, py: Python<'py>) -> PyResult<Bound<'py, PyArray2<f64>>> {
                     to_array2(py, flat(self.inner.contact_loads().iter().map(|l| &l.force)), DIM)
                 }
+                /// Contact impulse ∫F dt received by every body since the start (n, dim) [N·s].
+                #[getter]
+                fn contact_impulses<'py>(&self, py: Python<'py>) -> PyResult<Bound<'py, PyArray2<f64>>> {
+                    to_array2(py, flat(self.inner.contact_impulses().iter()), DIM)
+                }
+                /// Largest overlap of any contact since the start over the smaller body's size.
+                #[getter]
+                fn peak_overlap(&self) -> f64 {
+                    self.inner.peak_overlap()
+                }
                 /// Contact torque about every body's centre of mass, averaged over the last step:
                 /// (n,) in 2D, (n, 3) in 3D [N·m].
                 #[getter]

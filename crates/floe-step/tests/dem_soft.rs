@@ -182,3 +182,39 @@ fn block_slides_above_and_sticks_below_the_friction_angle() {
     println!("resting at 15°, μ 0.4: creep over 2 s {creep:.3e} m");
     assert!(creep.abs() < 1e-4, "creep {creep}");
 }
+
+/// Oblique impact of a sphere on a wall without gravity (METHOD-NOTES §10): below
+/// tan θ = 7μ/2 (θ from the normal) the contact sticks, and after it the tangential velocity
+/// and the spin are v_t' = v_t (1 − 2(1+ε_t)/7) and R ω' = 5(1+ε_t)/7 v_t with ε_t the tangential
+/// restitution of the tangential spring (here ε, 4.46); above it the sphere slides throughout
+/// and v_t' = v_t − μ(1+ε) v_n. Within 0.5%.
+#[test]
+fn oblique_impact_of_a_sphere_on_a_wall() {
+    use floe_step::d3::body::math::Vector;
+    use floe_step::d3::body::BodySet;
+    use floe_step::d3::DemSimulation;
+    let (r, k_n, eps, mu) = (0.05, 1e5, 0.8, 0.4);
+    for (v_t, v_n, sliding) in [(0.2, 1.0, false), (3.0, 1.0, true)] {
+        let mut set = BodySet::new(Vector::zeros());
+        let mut ball = d3::ball(r, Vector::new(0.0, 0.0, r + 0.005));
+        ball.set_velocity(Vector::new(v_t, 0.0, -v_n), Vector::zeros());
+        set.push(ball);
+        set.push(d3::plane(Vector::z()));
+        let settings = ContactSettings { steps_per_contact: 200.0, ..ContactSettings::default() };
+        let mut sim = DemSimulation::new(set, soft(eps, mu, k_n), settings, None, 1).unwrap();
+        sim.advance_to(0.05).unwrap();
+        let b = &sim.bodies.bodies[0];
+        let (vt_after, spin) = (b.state.velocity.x, b.state.angular_velocity.y * r);
+        let vn_after = b.state.velocity.z;
+        if sliding {
+            let exact = v_t - mu * (1.0 + eps) * v_n;
+            println!("sliding: v_t' {vt_after:.5} (exact {exact:.5}), v_n' {vn_after:.5}");
+            assert!((vt_after / exact - 1.0).abs() < 5e-3, "v_t' {vt_after} vs {exact}");
+        } else {
+            let (e_vt, e_spin) = (v_t * (1.0 - 2.0 * (1.0 + eps) / 7.0), 5.0 * (1.0 + eps) / 7.0 * v_t);
+            println!("sticking: v_t' {vt_after:.6} (exact {e_vt:.6}), Rω' {spin:.6} (exact {e_spin:.6})");
+            assert!((vt_after / e_vt - 1.0).abs() < 5e-3, "v_t' {vt_after} vs {e_vt}");
+            assert!((spin / e_spin - 1.0).abs() < 5e-3, "spin {spin} vs {e_spin}");
+        }
+    }
+}

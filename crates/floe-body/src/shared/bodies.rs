@@ -10,6 +10,7 @@
 use super::body::{BodyState, RigidBody};
 use super::math::{combine_rotations, integrate_rotation, AngularVector, Vector};
 use super::motion::Motion;
+use rayon::prelude::*;
 
 /// Force on the centre of mass and torque about it, besides gravity and the external load.
 #[derive(Clone, Copy, Debug, PartialEq)]
@@ -81,20 +82,17 @@ impl BodySet {
         &self.start
     }
 
-    /// Gravity plus the external load plus `load` on a dynamic body, as (force, torque).
-    fn total_load(&self, body: &RigidBody, load: &Load) -> (Vector, AngularVector) {
-        (load.force + body.external_force + self.gravity * body.mass(), load.torque + body.external_torque)
-    }
-
     /// One Runge–Kutta stage `U ← a·Uⁿ + b·(U + Δt L(U))` for every body, with `loads[i]` the
     /// contact and hydraulic load on body `i` evaluated at the current `U`; `time` is the time
     /// the stage's result stands for (prescribed bodies are placed there).
     pub fn stage(&mut self, a: f64, b: f64, dt: f64, loads: &[Load], time: f64) {
         debug_assert_eq!(self.start.len(), self.bodies.len(), "begin_step before the stages");
-        for i in 0..self.bodies.len() {
-            let (force, torque) = self.total_load(&self.bodies[i], &loads.get(i).copied().unwrap_or_default());
-            let start = self.start[i];
-            let body = &mut self.bodies[i];
+        let gravity = self.gravity;
+        let start = &self.start;
+        self.bodies.par_iter_mut().zip(start.par_iter()).enumerate().with_min_len(64).for_each(|(i, (body, start))| {
+            let load = loads.get(i).copied().unwrap_or_default();
+            let force = load.force + body.external_force + gravity * body.mass();
+            let torque = load.torque + body.external_torque;
             match &body.motion {
                 Motion::Fixed => {}
                 Motion::Trajectory(path) => {
@@ -114,6 +112,6 @@ impl BodySet {
                     };
                 }
             }
-        }
+        });
     }
 }

@@ -3,7 +3,7 @@
 use super::mass::MassProperties;
 use super::math::{
     angular_cross, angular_dot, angular_zero, gyroscopic, inertia_apply, inertia_solve_locked, lock_angular, moment,
-    inertia_inverse, world_inertia, AngularInertia, AngularVector, Rotation, Vector, ANGULAR_DIM, DIM,
+    inertia_inverse, isotropic_scalar, world_inertia, AngularInertia, AngularVector, Rotation, Vector, ANGULAR_DIM, DIM,
 };
 use super::motion::Motion;
 use super::parry::math::Pose;
@@ -63,6 +63,9 @@ pub struct RigidBody {
     pub external_torque: AngularVector,
     /// Inverse of the inertia in the body frame (kept so that no stage inverts a matrix).
     inverse_inertia: AngularInertia,
+    /// `1/I` when the inertia is the same about every axis (spheres, discs in 2D): then
+    /// `I⁻¹` needs no rotation and the gyroscopic term vanishes.
+    isotropic_inverse: Option<f64>,
 }
 
 impl RigidBody {
@@ -108,6 +111,7 @@ impl RigidBody {
         }
         let com = origin + rotation * props.local_com;
         let inverse_inertia = inertia_inverse(&props.inertia);
+        let isotropic_inverse = isotropic_scalar(&props.inertia).map(|i| if i > 0.0 { 1.0 / i } else { 0.0 });
         let (velocity, angular_velocity) = match &motion {
             Motion::Kinematic { velocity, angular_velocity } => (*velocity, *angular_velocity),
             _ => (Vector::zeros(), angular_zero()),
@@ -122,6 +126,7 @@ impl RigidBody {
             external_force: Vector::zeros(),
             external_torque: angular_zero(),
             inverse_inertia,
+            isotropic_inverse,
         })
     }
 
@@ -171,6 +176,8 @@ impl RigidBody {
     pub fn solve_angular(&self, x: &AngularVector) -> AngularVector {
         if self.locks.rotation.iter().any(|&l| l) {
             inertia_solve_locked(&self.world_inertia(), x, &self.locks.rotation)
+        } else if let Some(inverse) = self.isotropic_inverse {
+            x * inverse
         } else {
             inertia_apply(&world_inertia(&self.state.rotation, &self.inverse_inertia), x)
         }
@@ -189,7 +196,7 @@ impl RigidBody {
             return (Vector::zeros(), angular_zero());
         }
         let w = self.state.angular_velocity;
-        let rhs = torque - gyroscopic(&self.world_inertia(), &w);
+        let rhs = if self.isotropic_inverse.is_some() { *torque } else { torque - gyroscopic(&self.world_inertia(), &w) };
         (self.locks.linear(&(force / self.mass())), self.solve_angular(&rhs))
     }
 

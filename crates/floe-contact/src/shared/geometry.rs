@@ -24,6 +24,12 @@ pub fn deepest_contact(a: &RigidBody, b: &RigidBody, prediction: f64) -> Option<
     if let (Some(ra), Some(rb)) = (a.shape.ball_radius(), b.shape.ball_radius()) {
         return ball_ball(&a.state.com, ra, &b.state.com, rb, prediction);
     }
+    if let (Some(r), Some((p, n))) = (a.shape.ball_radius(), half_space_plane(b)) {
+        return ball_plane(&a.state.com, r, &p, &n, prediction);
+    }
+    if let (Some((p, n)), Some(r)) = (half_space_plane(a), b.shape.ball_radius()) {
+        return ball_plane(&b.state.com, r, &p, &n, prediction).map(flipped);
+    }
     if is_half_space(b) && !is_half_space(a) {
         return deepest_contact(b, a, prediction).map(flipped);
     }
@@ -37,6 +43,23 @@ pub fn deepest_contact(a: &RigidBody, b: &RigidBody, prediction: f64) -> Option<
 /// measured in this module's tests), so queries always put the half-space first.
 fn is_half_space(body: &RigidBody) -> bool {
     matches!(body.shape.shape(), super::body::Shape::HalfSpace { .. })
+}
+
+/// Point and outward unit normal of a half-space body's boundary plane, in the world frame.
+fn half_space_plane(body: &RigidBody) -> Option<(Vector, Vector)> {
+    match body.shape.shape() {
+        super::body::Shape::HalfSpace { normal } => Some((body.origin(), body.state.rotation * normal)),
+        _ => None,
+    }
+}
+
+/// Contact of a ball of radius `r` at `x` with the half-space behind the plane through `p` of
+/// outward normal `n`: distance `(x − p)·n − r`, normal from the ball to the plane (−n).
+#[inline]
+fn ball_plane(x: &Vector, r: f64, p: &Vector, n: &Vector, prediction: f64) -> Option<ContactPoint> {
+    let height = (x - p).dot(n);
+    let distance = height - r;
+    (distance <= prediction).then(|| ContactPoint { point: x - n * (r + 0.5 * distance), normal: -n, distance })
 }
 
 /// The same contact seen from the other body.
@@ -92,6 +115,12 @@ pub fn manifold_contacts(
 ) {
     if let (Some(ra), Some(rb)) = (a.shape.ball_radius(), b.shape.ball_radius()) {
         out.extend(ball_ball(&a.state.com, ra, &b.state.com, rb, prediction));
+        return;
+    }
+    let ball_and_plane = (a.shape.ball_radius().is_some() && is_half_space(b))
+        || (is_half_space(a) && b.shape.ball_radius().is_some());
+    if ball_and_plane {
+        out.extend(deepest_contact(a, b, prediction));
         return;
     }
     if is_half_space(b) && !is_half_space(a) {

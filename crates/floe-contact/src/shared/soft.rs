@@ -12,7 +12,7 @@ use super::body::bodies::Load;
 use super::body::RigidBody;
 use super::geometry::{deepest_contact, ContactPoint};
 use crate::material::SpringDashpot;
-use super::math::{moment, AngularVector, Vector};
+use super::math::{angular_cross, moment, AngularVector, Vector};
 use rayon::prelude::*;
 
 /// History and stage state of one candidate pair.
@@ -37,6 +37,10 @@ pub struct SoftPair {
 pub struct PairForce {
     /// Contact point, m.
     pub point: Vector,
+    /// Lever arm from `a`'s centre of mass to where the force acts on it, m.
+    pub lever_a: Vector,
+    /// Lever arm from `b`'s centre of mass to where the force acts on it, m.
+    pub lever_b: Vector,
     /// Unit normal from `a` to `b`.
     pub normal: Vector,
     /// Normal force magnitude on `b` along `normal` (negative when the dashpot pulls), N.
@@ -79,7 +83,16 @@ pub fn evaluate_pair(pair: &mut SoftPair, bodies: &[RigidBody], stage: usize, dt
         return None;
     };
     let c = &pair.coefficients;
-    let v_rel = bb.velocity_at(&point) - ba.velocity_at(&point);
+    // A ball takes the force at its surface, a radius from its centre along the normal (the
+    // usual DEM convention, e.g. LAMMPS gran/hooke/history): then the tangential response is
+    // that of rigid spheres whatever the overlap. Other shapes take it at the contact point.
+    let lever = |body: &RigidBody, towards: Vector| match body.shape.ball_radius() {
+        Some(r) => towards * r,
+        None => point - body.state.com,
+    };
+    let (lever_a, lever_b) = (lever(ba, normal), lever(bb, -normal));
+    let v_rel = (bb.state.velocity + angular_cross(&bb.state.angular_velocity, &lever_b))
+        - (ba.state.velocity + angular_cross(&ba.state.angular_velocity, &lever_a));
     let v_n = v_rel.dot(&normal);
     let v_t = v_rel - normal * v_n;
     let overlap = -distance;
@@ -105,7 +118,7 @@ pub fn evaluate_pair(pair: &mut SoftPair, bodies: &[RigidBody], stage: usize, dt
         pair.displacement = Vector::zeros();
     }
     pair.touching = true;
-    Some(PairForce { point, normal, normal_force, tangential_force, overlap })
+    Some(PairForce { point, lever_a, lever_b, normal, normal_force, tangential_force, overlap })
 }
 
 /// For each body, the soft pairs it belongs to (compressed rows: `entries[offsets[i]..offsets[i+1]]`
@@ -167,14 +180,16 @@ pub fn soft_loads(
     pairs.par_iter_mut().map(|p| evaluate_pair(p, bodies, stage, dt, weight)).collect_into_vec(forces);
     let forces: &[Option<PairForce>] = forces;
     loads.par_iter_mut().enumerate().with_min_len(256).for_each(|(i, load)| {
-        let com = bodies[i].state.com;
         for &e in incidence.of(i) {
             let Some(f) = &forces[(e >> 1) as usize] else { continue };
             let mut force = f.normal * f.normal_force + f.tangential_force;
-            if e & 1 == 0 {
+            let lever = if e & 1 == 0 {
                 force = -force;
-            }
-            let torque: AngularVector = moment(&(f.point - com), &force);
+                f.lever_a
+            } else {
+                f.lever_b
+            };
+            let torque: AngularVector = moment(&lever, &force);
             load.force += force;
             load.torque += torque;
         }

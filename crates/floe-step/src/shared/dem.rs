@@ -22,6 +22,8 @@ pub struct DemSimulation {
     fixed_dt: Option<f64>,
     last_dt: f64,
     loads: Vec<Load>,
+    impulses: Vec<super::body::math::Vector>,
+    peak_overlap: f64,
     pool: std::sync::Arc<rayon::ThreadPool>,
 }
 
@@ -51,6 +53,8 @@ impl DemSimulation {
             fixed_dt: dt,
             last_dt: 0.0,
             loads: vec![Load::default(); n],
+            impulses: vec![super::body::math::Vector::zeros(); n],
+            peak_overlap: 0.0,
             pool: std::sync::Arc::new(pool),
         })
     }
@@ -149,6 +153,14 @@ impl DemSimulation {
                 detail,
             });
         }
+        for (total, load) in self.impulses.iter_mut().zip(self.contacts.contact_loads()) {
+            *total += load.force * dt;
+        }
+        let bodies = &self.bodies.bodies;
+        for r in self.contacts.records() {
+            let size = bodies[r.a as usize].shape.characteristic_size().min(bodies[r.b as usize].shape.characteristic_size());
+            self.peak_overlap = self.peak_overlap.max(r.overlap / size);
+        }
         self.time += dt;
         self.steps += 1;
         self.last_dt = dt;
@@ -170,6 +182,18 @@ impl DemSimulation {
             }
             Ok(true)
         })
+    }
+
+    /// Contact impulse `∫ F dt` each body has received since the start, N·s: the mean contact
+    /// force over an interval is the difference of two readings over its length.
+    pub fn contact_impulses(&self) -> &[super::body::math::Vector] {
+        &self.impulses
+    }
+
+    /// Largest overlap of any contact since the start, over the size of the smaller of its
+    /// two bodies (diameter of a sphere, thickness of a dilated disc).
+    pub fn peak_overlap(&self) -> f64 {
+        self.peak_overlap
     }
 
     /// Worker threads of this simulation.

@@ -1,0 +1,53 @@
+"""Granular collapses of the thesis §6.2 (tables 6.3–6.5) with soft contacts.
+
+Acceptance (issue: rigid bodies and contacts): once at rest the floor carries the bulk weight of
+the grains within 1% and the horizontal floor force is under 1% of it; the run-out grows as the
+friction angle falls; in 3D the largest overlap stays under 1% of a grain's diameter throughout.
+"At rest" is judged on the floor force averaged over the last second of a 6 s run (4 s in 3D):
+without rolling resistance a pile never stops completely (METHOD-NOTES §10).
+"""
+
+import math
+
+import pytest
+
+from floe import granular
+
+WEIGHT_2D = 1024 * 1000.0 * 9.81 * math.pi * 0.03**2  # thesis: 28.4 kN per metre
+
+
+@pytest.fixture(scope="module")
+def collapses_2d():
+    results = {}
+    for phi in (40.0, 30.0, 20.0):
+        sim = granular.collapse_2d(phi).build()
+        results[phi] = granular.run_collapse(sim, 0.03, duration=6.0)
+        r = results[phi]
+        ref = granular.THESIS_TABLE_6_4[phi]
+        print(f"φ {phi}°: Fz/W {-r.floor_force[1] / r.weight:.5f}, Fx/W {r.floor_force[0] / r.weight:+.2e}, "
+              f"r∞ {r.run_out:.2f} m (thesis {ref[0]}), h∞ {r.height:.2f} m (thesis {ref[1]}), "
+              f"{r.grain_steps_per_second / 1e6:.2f} M grain-steps/s")
+    return results
+
+
+def test_bulk_weight_of_the_2d_pile_is_28_4_kn(collapses_2d):
+    assert WEIGHT_2D == pytest.approx(28.4e3, rel=2e-3)
+    for r in collapses_2d.values():
+        assert r.weight == pytest.approx(WEIGHT_2D, rel=1e-9)
+        assert -r.floor_force[1] == pytest.approx(r.weight, rel=0.01)
+        assert abs(r.floor_force[0]) < 0.01 * r.weight
+
+
+def test_2d_run_out_grows_as_the_friction_angle_falls(collapses_2d):
+    assert collapses_2d[40.0].run_out < collapses_2d[30.0].run_out < collapses_2d[20.0].run_out
+
+
+def test_3d_collapse_carries_its_weight_without_deep_overlaps():
+    sim = granular.collapse_3d(40.0).build()
+    r = granular.run_collapse(sim, 0.02, duration=4.0)
+    print(f"3D: Fz/W {-r.floor_force[2] / r.weight:.5f}, peak overlap {100 * r.peak_overlap:.3f}% of d, "
+          f"r∞ {r.run_out:.3f} m, h∞ {r.height:.3f} m, {r.grain_steps_per_second / 1e6:.2f} M grain-steps/s")
+    assert r.weight == pytest.approx(1000 * 0.0335 * 9.81, rel=0.01)  # table 6.5: 0.0335 kg each
+    assert -r.floor_force[2] == pytest.approx(r.weight, rel=0.01)
+    assert abs(r.floor_force[0]) < 0.01 * r.weight and abs(r.floor_force[1]) < 0.01 * r.weight
+    assert r.peak_overlap < 0.01
