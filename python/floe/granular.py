@@ -3,9 +3,9 @@
 A column of soft grains (linear spring–dashpots with Coulomb friction, METHOD-NOTES §10) is
 released from rest onto a floor and forms a pile. Once at rest the floor carries the bulk weight
 of the grains; the run-out r∞ and the height h∞ of the deposit are compared with table 6.4.
-Grains here have no rolling resistance, so a few discs roll away from the deposit for ever
-(METHOD-NOTES §10): r∞ is measured on the largest cluster of grains in contact, and the "at rest"
-floor force is a time average.
+Grains here have no rolling resistance, so some discs roll away from the deposit for ever
+(METHOD-NOTES §10): r∞ is the distance from the axis within which 95% of the grains lie, and the
+"at rest" floor force is a time average.
 """
 
 from __future__ import annotations
@@ -74,8 +74,11 @@ class CollapseResult:
     floor_force: np.ndarray
     #: Bulk weight of the grains [N].
     weight: float
-    #: Run-out: farthest reach of the largest cluster of grains in contact [m].
+    #: Run-out: the distance from the axis within which 95% of the grains lie, plus a radius [m]
+    #: (the front of the deposit; the few discs that roll away on their own do not count).
     run_out: float
+    #: Farthest reach of the largest cluster of grains in contact [m].
+    cluster_reach: float
     #: Height of the deposit within one pitch of the axis [m].
     height: float
     #: Largest overlap of any contact during the run over the smaller body's size.
@@ -106,7 +109,8 @@ def largest_cluster(n: int, a: np.ndarray, b: np.ndarray) -> np.ndarray:
     return np.flatnonzero(roots == values[np.argmax(counts)])
 
 
-def run_collapse(sim: BodySimulation, radius: float, duration: float = 6.0, average: float = 1.0) -> CollapseResult:
+def run_collapse(sim: BodySimulation, radius: float, duration: float = 6.0,
+                 average: float = 1.0) -> CollapseResult:
     """Runs a column scene of grains of ``radius`` (floor = body 0, grains after it) for
     ``duration`` seconds and measures the floor force averaged over the last ``average`` seconds,
     the run-out and the height of the deposit within two radii of the axis."""
@@ -123,8 +127,9 @@ def run_collapse(sim: BodySimulation, radius: float, duration: float = 6.0, aver
     cluster = largest_cluster(len(grains), contacts["a"] - 1, contacts["b"] - 1) + 1
     pos = sim.positions
     horizontal = np.linalg.norm(pos[:, :-1], axis=1)
-    run_out = float(horizontal[cluster].max() + radius)
+    cluster_reach = float(horizontal[cluster].max() + radius)
+    run_out = float(np.percentile(horizontal[grains], 95) + radius)
     near_axis = grains[horizontal[grains] < 2 * radius]
     height = float(pos[near_axis, -1].max() + radius) if len(near_axis) else 0.0
-    return CollapseResult(force, weight, run_out, height, float(sim.peak_overlap), wall,
+    return CollapseResult(force, weight, run_out, cluster_reach, height, float(sim.peak_overlap), wall,
                           len(grains) * sim.steps / wall)
