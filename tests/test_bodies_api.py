@@ -570,3 +570,24 @@ def test_runs_release_the_gil():
     worker.join(timeout=5.0)
     assert not errors and alive and not worker.is_alive()
     assert ticks > 0.25 * baseline, (ticks, baseline)
+
+
+def test_readme_bodies_example_runs():
+    """The README's bodies example runs as written and the floor carries the resting balls."""
+    import pathlib
+
+    text = (pathlib.Path(__file__).parent.parent / "README.md").read_text()
+    start = text.index("```python\nimport floe\n\nscene = floe.BodyScene")
+    code = text[start + len("```python\n"):text.index("```", start + 10)]
+    namespace: dict = {}
+    exec(compile(code, "README.md", "exec"), namespace)
+    sim = namespace["sim"]
+    balls = sim.masses[1:11].sum() * 9.81
+    box = sim.masses[11] * 9.81
+    # Balls rest; the box (ε = 0.1) has landed too by t = 2 s. Hard contacts give an impulse per
+    # step, so the floor load is read as a mean over a second (contact impulses).
+    impulse, t = sim.contact_impulses[0].copy(), sim.time
+    sim.advance(t + 1.0)
+    mean = (sim.contact_impulses[0] - impulse) / (sim.time - t)
+    assert -mean[2] == pytest.approx(balls + box, rel=1e-4)
+    assert np.linalg.norm(mean[:2]) < 1e-4 * (balls + box)

@@ -154,6 +154,9 @@ fn dropped_box_comes_to_rest() {
     sim.advance_to(5.0).unwrap();
     let mut worst_ke: f64 = 0.0;
     let mut worst_pen: f64 = 0.0;
+    let weight = sim.bodies.bodies[0].mass() * g;
+    let impulse0 = sim.contact_impulses()[1];
+    let t0 = sim.time();
     while sim.time() < 10.0 {
         sim.step().unwrap();
         let b = &sim.bodies.bodies[0];
@@ -161,12 +164,16 @@ fn dropped_box_comes_to_rest() {
         let (lo, _) = b.shape.aabb(&b.origin(), &b.state.rotation);
         worst_pen = worst_pen.max(-lo.z);
     }
+    let floor_force = (sim.contact_impulses()[1] - impulse0) / (sim.time() - t0);
     println!(
-        "dt {:.2e}: largest KE/PE0 over 5–10 s {:.2e}, penetration {:.2e} of the size",
+        "dt {:.2e}: largest KE/PE0 over 5–10 s {:.2e}, penetration {:.2e} of the size, floor force / weight {:?}",
         sim.last_dt(),
         worst_ke / pe0,
-        worst_pen / 0.1
+        worst_pen / 0.1,
+        (floor_force / weight).as_slice()
     );
+    // At rest the floor carries the weight: the impulses remove exactly what gravity adds.
+    assert!((floor_force.z / weight + 1.0).abs() < 1e-3 && floor_force.xy().norm() < 1e-3 * weight);
     assert!(worst_pen < 0.01 * 0.1, "penetration {worst_pen}");
     assert!(worst_ke < 1e-6 * pe0, "kinetic energy {worst_ke} vs potential {pe0}");
 }
