@@ -131,6 +131,7 @@ BAD_MATERIALS = [
     (dict(stiffness=-1e5), "stiffness"),
     (dict(model="squishy"), "model"),
     (dict(model="soft", restitution=0.0), "restitution"),
+    (dict(rolling_friction=-0.01), "rolling_friction"),
 ]
 
 
@@ -591,3 +592,20 @@ def test_readme_bodies_example_runs():
     mean = (sim.contact_impulses[0] - impulse) / (sim.time - t)
     assert -mean[2] == pytest.approx(balls + box, rel=1e-4)
     assert np.linalg.norm(mean[:2]) < 1e-4 * (balls + box)
+
+
+def test_rolling_friction_stops_a_rolling_ball():
+    """A soft ball rolling on a floor with rolling friction μ_r slows at (5/7) μ_r g (the Rust
+    suite checks this to 1%); without it, it keeps rolling."""
+    speeds = {}
+    for mu_r in (0.0, 0.05):
+        s = floe.BodyScene(3)
+        s.add_material(restitution=0.5, friction=0.5, model="soft", rolling_friction=mu_r)
+        s.add_half_space([0, 0, 0], [0, 0, 1])
+        s.add_ball(0.05, [0, 0, 0.05 - 0.5236 * 9.81 / 1e5], density=1000.0, velocity=[0.5, 0, 0],
+                   angular_velocity=[0, 10.0, 0])
+        sim = s.build()
+        sim.advance(0.5)
+        speeds[mu_r] = sim.velocities[1][0]
+    assert speeds[0.0] == pytest.approx(0.5, rel=1e-3)
+    assert speeds[0.05] == pytest.approx(0.5 - 5 / 7 * 0.05 * 9.81 * 0.5, rel=0.02)

@@ -117,8 +117,8 @@ class _BodySimulation:
     def __init__(
         self,
         gravity: list[float],
-        materials: list[tuple[float, float, float, str]],
-        pairs: list[tuple[int, int, float, float, float, str]],
+        materials: list[tuple[float, float, float, str, float]],
+        pairs: list[tuple[int, int, float, float, float, str, float]],
         bodies: list[dict[str, object]],
         settings: dict[str, float | int | None],
         dt: float | None,

@@ -189,25 +189,27 @@ class BodyBuilder:
 
     def _init_bodies(self) -> None:
         self._materials: list[tuple[float, float, float, str]] = []
-        self._pairs: dict[tuple[int, int], tuple[float, float, float, str]] = {}
+        self._pairs: dict[tuple[int, int], tuple[float, float, float, str, float]] = {}
         self._bodies: list[dict] = []
 
     # ------------------------------------------------------------------- materials
     def add_material(self, restitution: float = 0.5, friction: float = 0.0, stiffness: float = 1e5,
-                     model: str = "hard") -> int:
+                     model: str = "hard", rolling_friction: float = 0.0) -> int:
         """A contact material; returns its id (0, 1, … in order).
 
         restitution : coefficient of restitution ε in [0, 1] (soft contacts need ε > 0).
         friction : Coulomb friction coefficient μ ≥ 0.
         stiffness : normal spring stiffness k_n > 0 [N/m; N/m per m of span in 2D], soft only.
         model : ``"hard"`` (impulses at the end of each step, any shapes) or ``"soft"``
-            (spring–dashpot with friction history; balls and dilated discs)."""
-        self._materials.append(_material(restitution, friction, stiffness, model))
+            (spring–dashpot with friction history; balls and dilated discs).
+        rolling_friction : rolling friction μ_r ≥ 0, soft only: a torque μ_r R* |F_n| against
+            relative rolling (not in the thesis; 0 lets balls roll freely)."""
+        self._materials.append(_material(restitution, friction, stiffness, model, rolling_friction))
         return len(self._materials) - 1
 
     def set_pair_material(self, a: int, b: int, restitution: float | None = None,
                           friction: float | None = None, stiffness: float | None = None,
-                          model: str | None = None) -> None:
+                          model: str | None = None, rolling_friction: float | None = None) -> None:
         """Contact parameters between materials ``a`` and ``b`` (in either order); a value left
         None is what the pair would get anyway (means, harmonic mean of stiffnesses, soft when
         both are soft)."""
@@ -221,15 +223,18 @@ class BodyBuilder:
             stiffness = 2.0 * ma[2] * mb[2] / (ma[2] + mb[2])
         if model is None:
             model = "soft" if ma[3] == mb[3] == "soft" else "hard"
-        self._pairs[(min(a, b), max(a, b))] = _material(restitution, friction, stiffness, model)
+        if rolling_friction is None:
+            rolling_friction = 0.5 * (ma[4] + mb[4])
+        pair = _material(restitution, friction, stiffness, model, rolling_friction)
+        self._pairs[(min(a, b), max(a, b))] = pair
 
     @property
     def n_materials(self) -> int:
         """Materials defined so far (a scene without any uses one default material)."""
         return len(self._materials)
 
-    def _material_list(self) -> list[tuple[float, float, float, str]]:
-        return self._materials or [(0.5, 0.0, 1e5, "hard")]
+    def _material_list(self) -> list[tuple[float, float, float, str, float]]:
+        return self._materials or [(0.5, 0.0, 1e5, "hard", 0.0)]
 
     def _material_id(self, name: str, value) -> int:
         n = len(self._material_list())
@@ -425,14 +430,16 @@ class BodyBuilder:
         return list(self._materials), pairs, [dict(b) for b in self._bodies]
 
 
-def _material(restitution, friction, stiffness, model) -> tuple[float, float, float, str]:
+def _material(restitution, friction, stiffness, model,
+              rolling_friction=0.0) -> tuple[float, float, float, str, float]:
     e = real("restitution", restitution, 0.0, 1.0)
     f = real("friction", friction, 0.0)
     k = positive("stiffness", stiffness)
     m = choice("model", model, MODELS)
+    r = real("rolling_friction", rolling_friction, 0.0)
     if m == "soft" and e == 0.0:
         raise ValueError("restitution = 0 is not possible with model='soft' (infinite damping); use ε > 0")
-    return (e, f, k, m)
+    return (e, f, k, m, r)
 
 
 def _trajectory(value, dim: int, start_rotation: list[float]):

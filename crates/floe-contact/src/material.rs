@@ -21,11 +21,15 @@ pub struct Material {
     pub stiffness: f64,
     /// The model this material asks for; a pair is soft when both of its materials are.
     pub model: ContactModel,
+    /// Rolling friction coefficient μ_r ≥ 0 (soft model only): a torque μ_r R* |F_n| against
+    /// the relative rolling of two bodies, R* = R_a R_b / (R_a + R_b). Not in the thesis; zero
+    /// (the default) leaves balls free to roll.
+    pub rolling_friction: f64,
 }
 
 impl Default for Material {
     fn default() -> Self {
-        Self { restitution: 0.5, friction: 0.0, stiffness: 1e5, model: ContactModel::Hard }
+        Self { restitution: 0.5, friction: 0.0, stiffness: 1e5, model: ContactModel::Hard, rolling_friction: 0.0 }
     }
 }
 
@@ -40,6 +44,9 @@ impl Material {
         }
         if !(self.stiffness.is_finite() && self.stiffness > 0.0) {
             return Err(format!("stiffness must be positive and finite, got {}", self.stiffness));
+        }
+        if !(self.rolling_friction.is_finite() && self.rolling_friction >= 0.0) {
+            return Err(format!("rolling_friction must be non-negative and finite, got {}", self.rolling_friction));
         }
         if self.model == ContactModel::Soft && self.restitution == 0.0 {
             return Err("restitution 0 is not possible with soft contacts (infinite damping, 4.44)".into());
@@ -61,6 +68,8 @@ pub struct PairMaterial {
     pub stiffness: f64,
     /// Soft when both materials are soft.
     pub model: ContactModel,
+    /// μ_r of the pair.
+    pub rolling_friction: f64,
 }
 
 /// The materials of a scene and the pairs given explicitly.
@@ -90,6 +99,7 @@ impl MaterialTable {
             friction: pair.friction,
             stiffness: pair.stiffness,
             model: pair.model,
+            rolling_friction: pair.rolling_friction,
         }
         .validate()?;
         let key = (a.min(b), a.max(b));
@@ -124,6 +134,7 @@ impl MaterialTable {
             restitution: 0.5 * (ma.restitution + mb.restitution),
             friction: 0.5 * (ma.friction + mb.friction),
             stiffness: 2.0 * ma.stiffness * mb.stiffness / (ma.stiffness + mb.stiffness),
+            rolling_friction: 0.5 * (ma.rolling_friction + mb.rolling_friction),
             model: if ma.model == ContactModel::Soft && mb.model == ContactModel::Soft {
                 ContactModel::Soft
             } else {
@@ -152,6 +163,8 @@ pub struct SpringDashpot {
     pub eta_t: f64,
     /// μ_f.
     pub friction: f64,
+    /// μ_r.
+    pub rolling_friction: f64,
 }
 
 impl SpringDashpot {
@@ -168,6 +181,7 @@ impl SpringDashpot {
             k_t,
             eta_t: -2.0 * ln_e * (m_eff_t * k_t).sqrt() / root,
             friction: pair.friction,
+            rolling_friction: pair.rolling_friction,
         }
     }
 }

@@ -183,3 +183,10 @@ pub fn angular_matrix(map: impl Fn(&AngularVector) -> AngularVector) -> AngularI
 pub fn isotropic_scalar(inertia: &AngularInertia) -> Option<f64> {
     Some(*inertia)
 }
+
+/// The rolling part of a relative angular velocity `w` at a contact of normal `n`: all of it
+/// in 2D (there is no twist about an in-plane normal).
+#[inline]
+pub fn rolling_part(w: &AngularVector, _n: &Vector) -> AngularVector {
+    *w
+}

@@ -189,3 +189,10 @@ pub fn isotropic_scalar(inertia: &AngularInertia) -> Option<f64> {
     let deviation = (inertia - AngularInertia::identity() * i).abs().max();
     (deviation <= 1e-12 * i.abs()).then_some(i)
 }
+
+/// The rolling part of a relative angular velocity `w` at a contact of normal `n`: `w` less
+/// its twist about `n`.
+#[inline]
+pub fn rolling_part(w: &AngularVector, n: &Vector) -> AngularVector {
+    w - n * w.dot(n)
+}

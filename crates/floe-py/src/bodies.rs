@@ -48,9 +48,9 @@ pub struct SettingsSpec {
 /// A trajectory as (times, body-frame origins, rotations) of the samples after the start.
 pub type TrajectorySpec = (Vec<f64>, Vec<Vec<f64>>, Vec<Vec<f64>>);
 /// A material as (restitution, friction, stiffness, model).
-pub type MaterialSpec = (f64, f64, f64, String);
+pub type MaterialSpec = (f64, f64, f64, String, f64);
 /// A pair of materials as (a, b, restitution, friction, stiffness, model).
-pub type PairSpec = (usize, usize, f64, f64, f64, String);
+pub type PairSpec = (usize, usize, f64, f64, f64, String, f64);
 
 fn model(name: &str) -> Result<floe_contact::ContactModel, String> {
     match name {
@@ -66,21 +66,23 @@ pub fn material_table(materials: &[MaterialSpec], pairs: &[PairSpec]) -> Result<
     if materials.is_empty() {
         table.add(floe_contact::Material::default())?;
     }
-    for (k, (restitution, friction, stiffness, m)) in materials.iter().enumerate() {
+    for (k, (restitution, friction, stiffness, m, rolling)) in materials.iter().enumerate() {
         let material = floe_contact::Material {
             restitution: *restitution,
             friction: *friction,
             stiffness: *stiffness,
             model: model(m)?,
+            rolling_friction: *rolling,
         };
         table.add(material).map_err(|e| format!("material {k}: {e}"))?;
     }
-    for (a, b, restitution, friction, stiffness, m) in pairs {
+    for (a, b, restitution, friction, stiffness, m, rolling) in pairs {
         let pair = floe_contact::PairMaterial {
             restitution: *restitution,
             friction: *friction,
             stiffness: *stiffness,
             model: model(m)?,
+            rolling_friction: *rolling,
         };
         table.set_pair(*a, *b, pair).map_err(|e| format!("pair of materials ({a}, {b}): {e}"))?;
     }

@@ -9,7 +9,8 @@ use std::sync::Arc;
 
 fn materials(restitution: f64, friction: f64) -> MaterialTable {
     let mut m = MaterialTable::default();
-    m.add(Material { restitution, friction, stiffness: 1e5, model: ContactModel::Hard }).unwrap();
+    m.add(Material { restitution, friction, stiffness: 1e5, model: ContactModel::Hard, ..Material::default() })
+        .unwrap();
     m
 }
 

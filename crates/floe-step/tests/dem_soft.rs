@@ -7,7 +7,7 @@ use std::sync::Arc;
 
 fn soft(restitution: f64, friction: f64, stiffness: f64) -> MaterialTable {
     let mut m = MaterialTable::default();
-    m.add(Material { restitution, friction, stiffness, model: ContactModel::Soft }).unwrap();
+    m.add(Material { restitution, friction, stiffness, model: ContactModel::Soft, ..Material::default() }).unwrap();
     m
 }
 
@@ -215,6 +215,61 @@ fn oblique_impact_of_a_sphere_on_a_wall() {
             println!("sticking: v_t' {vt_after:.6} (exact {e_vt:.6}), Rω' {spin:.6} (exact {e_spin:.6})");
             assert!((vt_after / e_vt - 1.0).abs() < 5e-3, "v_t' {vt_after} vs {e_vt}");
             assert!((spin / e_spin - 1.0).abs() < 5e-3, "spin {spin} vs {e_spin}");
+        }
+    }
+}
+
+/// Rolling resistance (an option beyond the thesis): a sphere rolling on a flat floor with
+/// rolling friction μ_r under a torque μ_r R m g slows at (5/7) μ_r g (rolling without slip:
+/// m a = −F, (2/5) m R a = F R − μ_r R m g), within 1%; on an incline with tan θ < μ_r it does
+/// not roll away: the torque is capped at what stops the rolling within a step, so below that it
+/// acts like a damper and the ball creeps at ω ≈ M Δt / I (here about 1e-4 m/s; a rolling spring,
+/// "type C" of Ai et al. 2011, would hold it exactly).
+#[test]
+fn rolling_resistance_slows_a_rolling_sphere_and_holds_it_on_a_gentle_slope() {
+    use floe_step::d3::body::math::Vector;
+    use floe_step::d3::body::BodySet;
+    use floe_step::d3::DemSimulation;
+    let (g, r, k_n, mu, mu_r) = (9.81, 0.05, 1e5, 0.5, 0.05);
+    let material = |m: &mut MaterialTable| {
+        m.add(Material {
+            restitution: 0.5,
+            friction: mu,
+            stiffness: k_n,
+            model: ContactModel::Soft,
+            rolling_friction: mu_r,
+        })
+        .unwrap();
+    };
+    for theta in [0.0f64, 2f64.to_radians()] {
+        let normal = Vector::new(theta.sin(), 0.0, theta.cos());
+        let down = Vector::new(theta.cos(), 0.0, -theta.sin());
+        let mut set = BodySet::new(Vector::new(0.0, 0.0, -g));
+        let probe = d3::ball(r, Vector::zeros());
+        let sink = probe.mass() * g * theta.cos() / k_n;
+        let mut ball = d3::ball(r, normal * (r - sink));
+        if theta == 0.0 {
+            ball.set_velocity(Vector::new(1.0, 0.0, 0.0), Vector::new(0.0, 1.0 / r, 0.0));
+        }
+        set.push(ball);
+        set.push(d3::plane(normal));
+        let mut materials = MaterialTable::default();
+        material(&mut materials);
+        let mut sim = DemSimulation::new(set, materials, ContactSettings::default(), None, 1).unwrap();
+        sim.advance_to(0.2).unwrap();
+        let (t1, v1, x1) = (sim.time(), sim.bodies.bodies[0].state.velocity.dot(&down), sim.bodies.bodies[0].state.com);
+        sim.advance_to(1.0).unwrap();
+        let (t2, v2, x2) = (sim.time(), sim.bodies.bodies[0].state.velocity.dot(&down), sim.bodies.bodies[0].state.com);
+        if theta == 0.0 {
+            let a = (v2 - v1) / (t2 - t1);
+            let exact = -5.0 / 7.0 * mu_r * g;
+            println!("rolling resistance: a = {a:.5} (exact {exact:.5}, {:+.3}%)", 100.0 * (a / exact - 1.0));
+            assert!((a / exact - 1.0).abs() < 0.01, "deceleration {a} vs {exact}");
+        } else {
+            let creep = (x2 - x1).dot(&down);
+            println!("rolling resistance on 2°: creep {creep:.2e} m in 0.8 s, speed {v2:.2e}");
+            // Free rolling would reach 5/7 g sin θ · 0.8 s = 0.2 m/s.
+            assert!(creep.abs() < 5e-4 && v2.abs() < 1e-3, "creep {creep}, speed {v2}");
         }
     }
 }

@@ -12,7 +12,7 @@ use super::body::bodies::Load;
 use super::body::RigidBody;
 use super::geometry::{deepest_contact, ContactPoint};
 use crate::material::SpringDashpot;
-use super::math::{angular_cross, moment, AngularVector, Vector};
+use super::math::{angular_cross, angular_dot, angular_zero, moment, rolling_part, AngularVector, Vector};
 use rayon::prelude::*;
 
 /// History and stage state of one candidate pair.
@@ -30,6 +30,8 @@ pub struct SoftPair {
     pub displacement: Vector,
     /// Whether the pair touched at the last evaluated stage.
     pub touching: bool,
+    /// Effective rolling radius R* = R_a R_b / (R_a + R_b) (a wall counts as flat), m.
+    pub rolling_radius: f64,
 }
 
 /// The force one pair exerts in one stage.
@@ -49,6 +51,8 @@ pub struct PairForce {
     pub tangential_force: Vector,
     /// Overlap δ_n (4.31), m.
     pub overlap: f64,
+    /// Rolling-resistance torque on `a` (`b` takes its opposite), N·m.
+    pub rolling_torque: AngularVector,
 }
 
 /// `v` turned onto the plane normal to `n` keeping its length (the accepted equivalent of
@@ -118,7 +122,20 @@ pub fn evaluate_pair(pair: &mut SoftPair, bodies: &[RigidBody], stage: usize, dt
         pair.displacement = Vector::zeros();
     }
     pair.touching = true;
-    Some(PairForce { point, lever_a, lever_b, normal, normal_force, tangential_force, overlap })
+    let mut rolling_torque = angular_zero();
+    if c.rolling_friction > 0.0 && normal_force > 0.0 {
+        // Constant-torque rolling resistance against the relative rolling ω_a − ω_b, capped at
+        // what stops that rolling within the step (no reversal, no chatter).
+        let w = rolling_part(&(ba.state.angular_velocity - bb.state.angular_velocity), &normal);
+        let speed = angular_dot(&w, &w).sqrt();
+        if speed > 0.0 {
+            let axis = w / speed;
+            let inverse = angular_dot(&axis, &ba.solve_angular(&axis)) + angular_dot(&axis, &bb.solve_angular(&axis));
+            let limit = if inverse > 0.0 { speed / (inverse * dt) } else { 0.0 };
+            rolling_torque = -axis * (c.rolling_friction * pair.rolling_radius * normal_force).min(limit);
+        }
+    }
+    Some(PairForce { point, lever_a, lever_b, normal, normal_force, tangential_force, overlap, rolling_torque })
 }
 
 /// For each body, the soft pairs it belongs to (compressed rows: `entries[offsets[i]..offsets[i+1]]`
@@ -183,13 +200,13 @@ pub fn soft_loads(
         for &e in incidence.of(i) {
             let Some(f) = &forces[(e >> 1) as usize] else { continue };
             let mut force = f.normal * f.normal_force + f.tangential_force;
-            let lever = if e & 1 == 0 {
+            let (lever, rolling) = if e & 1 == 0 {
                 force = -force;
-                f.lever_a
+                (f.lever_a, f.rolling_torque)
             } else {
-                f.lever_b
+                (f.lever_b, -f.rolling_torque)
             };
-            let torque: AngularVector = moment(&lever, &force);
+            let torque: AngularVector = moment(&lever, &force) + rolling;
             load.force += force;
             load.torque += torque;
         }

@@ -100,6 +100,16 @@ fn bounding_radius(body: &RigidBody) -> f64 {
     r2.sqrt()
 }
 
+/// Radius a body rolls on: a ball's radius, half the size of other moving bodies, infinite
+/// (flat) for fixed ones.
+fn rolling_radius(body: &RigidBody) -> f64 {
+    match (body.motion == super::body::Motion::Fixed, body.shape.ball_radius()) {
+        (true, _) => f64::INFINITY,
+        (false, Some(r)) => r,
+        (false, None) => 0.5 * body.shape.characteristic_size(),
+    }
+}
+
 /// Inverse tangential mass at the body's surface (1/m + R²/I for a sphere: m'_eff = 2/7 m for
 /// free spheres, m/3 for discs, m with rotation locked; METHOD-NOTES §10).
 fn tangential_inverse_mass(body: &RigidBody) -> f64 {
@@ -292,6 +302,7 @@ impl ContactSolver {
                     history: Vector::zeros(),
                     displacement: Vector::zeros(),
                     touching: false,
+                    rolling_radius: 1.0 / (1.0 / rolling_radius(ba) + 1.0 / rolling_radius(bb)),
                 },
             });
         }

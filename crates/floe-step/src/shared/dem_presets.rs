@@ -66,6 +66,7 @@ pub fn grain_material(friction_angle_degrees: f64) -> Material {
         friction: friction_angle_degrees.to_radians().tan(),
         stiffness: 1e5,
         model: ContactModel::Soft,
+        rolling_friction: 0.0,
     }
 }
 
@@ -96,6 +97,6 @@ pub fn box_pile(counts: [usize; DIM], half_extents: Vector, pitch: f64) -> Resul
     let floor = Arc::new(BodyShape::new(Shape::HalfSpace { normal: up })?);
     set.push(RigidBody::new(floor, Vector::zeros(), Rotation::identity(), None, None, Motion::Fixed)?);
     let mut materials = MaterialTable::default();
-    materials.add(Material { restitution: 0.5, friction: 0.3, stiffness: 1e5, model: ContactModel::Hard })?;
+    materials.add(Material { restitution: 0.5, friction: 0.3, stiffness: 1e5, model: ContactModel::Hard, ..Material::default() })?;
     Ok((set, materials))
 }
