@@ -56,3 +56,28 @@ def test_3d_collapse_carries_its_weight_and_overlaps_stay_within_the_impact_boun
     assert abs(r.floor_force[0]) < 0.01 * r.weight and abs(r.floor_force[1]) < 0.01 * r.weight
     bound = math.sqrt(2 * 9.81 * 0.6) * math.sqrt(0.0335 / 1e5) / 0.04
     assert r.peak_overlap < bound
+
+
+def test_dilated_disc_pile_carries_its_weight():
+    """Table 6.6: 54 dilated discs (2.06 kg, 0.05 m thick, k_n = 1e5 N/m, ε = 0.5, φ = 20°) fall
+    into a 1 m box and form a pile; at rest (mean over 2.5–3.5 s) the floor carries their weight
+    within 1%. Overlaps: a disc falling the column height h0 = 1 m reaches √(2 g h0) = 4.4 m/s and
+    a spring–dashpot of k_n = 1e5 N/m stops it within v √(m/k_n) = 20 mm, 40% of its thickness
+    (8% of its diameter): with the thesis's stiffness the issue's 1% bound is out of reach, so the
+    test checks the energy bound and prints the measured peak."""
+    sim = granular.disc_pile().build()
+    sim.advance(2.5)
+    impulse0, t0 = sim.contact_impulses[0].copy(), sim.time
+    sim.advance(3.5)
+    force = (sim.contact_impulses[0] - impulse0) / (sim.time - t0)
+    weight = 54 * 2.06 * 9.81
+    print(f"disc pile: Fz/W {-force[2] / weight:.5f}, peak overlap {100 * sim.peak_overlap:.1f}% of the "
+          f"thickness, kinetic energy {sim.kinetic_energies.sum():.2e} J")
+    assert sim.masses[5:].sum() == pytest.approx(54 * 2.06, rel=1e-9)
+    assert -force[2] == pytest.approx(weight, rel=0.01)
+    # (No horizontal check: the walls and the tilted discs make the pile asymmetric, and floor
+    # friction balances what the walls take.)
+    assert sim.peak_overlap < math.sqrt(2 * 9.81 * 1.0) * math.sqrt(2.06 / 1e5) / 0.05
+    # Nothing left the box or sank through the floor.
+    z = sim.positions[5:, 2]
+    assert z.min() > 0.0 and (abs(sim.positions[5:, :2]) < 0.5).all()

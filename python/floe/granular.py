@@ -133,3 +133,28 @@ def run_collapse(sim: BodySimulation, radius: float, duration: float = 6.0,
     height = float(pos[near_axis, -1].max() + radius) if len(near_axis) else 0.0
     return CollapseResult(force, weight, run_out, cluster_reach, height, float(sim.peak_overlap), wall,
                           len(grains) * sim.steps / wall)
+
+
+def disc_pile(threads: int = 0, seed: int = 3) -> BodyScene:
+    """Table 6.6: 54 dilated circular discs (outer radius 0.125 m, thickness 0.05 m, so a core of
+    radius 0.1 m dilated by 0.025 m; 2.06 kg each), k_n = 1e5 N/m, ε = 0.5, φ = 20°, as a
+    staggered 3 × 3 × 6 array 1 m high in a 1 m × 1 m box with walls. Each disc lies flat, tilted
+    by up to 0.3 rad at random, alternate layers shifted by 3 cm. Body 0 is the floor, 1–4 the
+    walls."""
+    rng = np.random.default_rng(seed)
+    scene = BodyScene(3, threads=threads)
+    scene.add_material(restitution=0.5, friction=math.tan(math.radians(20.0)), stiffness=1e5, model="soft")
+    scene.add_half_space([0, 0, 0], [0, 0, 1])
+    for axis in range(2):
+        for side in (-1.0, 1.0):
+            point, normal = np.zeros(3), np.zeros(3)
+            point[axis] = 0.5 * side
+            normal[axis] = -side
+            scene.add_half_space(point, normal)
+    for layer in range(6):
+        shift = 0.03 if layer % 2 else -0.03
+        for i in range(3):
+            for j in range(3):
+                at = [(i - 1) / 3 + shift, (j - 1) / 3 + shift, 0.09 + layer / 6]
+                scene.add_dilated_disc(0.1, 0.025, at, mass=2.06, rotation=rng.uniform(-0.3, 0.3, 3))
+    return scene
