@@ -36,6 +36,7 @@ pub mod d2 {
     pub use floe_body::d2 as body;
     pub use floe_math::d2 as math;
     dimension_modules!();
+    pub mod round_pairs;
 }
 
 /// Contacts in three dimensions.
@@ -44,4 +45,5 @@ pub mod d3 {
     pub use floe_math::d3 as math;
     dimension_modules!();
     pub mod disc_contact;
+    pub mod round_pairs;
 }

@@ -32,22 +32,32 @@
 //!    the height `z` and the in-plane offset of `X` in the other circle's frame are trigonometric
 //!    polynomials of degree one in `φ`, evaluated without cancellation. `h` has at most four local
 //!    minima (the stationarity condition is a polynomial of degree 8: Eberly, *Distance to Circles
-//!    in 3D*, Geometric Tools); `h′` is sampled at 32 angles and every interval where it turns
-//!    from negative to positive is refined by safeguarded Newton iterations on `h′` (bisection when
-//!    a Newton step leaves the bracket, analytic `h″`), which converge to machine precision in a
-//!    few steps. Parametrising the smaller circle keeps `h` free of narrow features: the cusp of `h`
-//!    where `X` crosses the other circle's axis is a local maximum and lies about `R/R_small`
-//!    radians away from any minimum.
+//!    in 3D*, Geometric Tools); `h′` is sampled at 24 angles and every interval where it turns
+//!    from negative to positive is refined by safeguarded Newton iterations on `h′` (from the
+//!    secant point, bisection when a step leaves the bracket, analytic `h″`), three to five steps
+//!    to machine precision. Parametrising the smaller circle keeps `h` free of narrow features:
+//!    the cusp of `h` where `X` crosses the other circle's axis is a local maximum and lies about
+//!    `R/R_small` radians away from any minimum. The one narrow feature left is a pair of minima
+//!    closer than a sampling step, where the rims pass each other twice within a short arc — above
+//!    all nearly parallel discs whose projections overlap in a thin lens, whose two corners are
+//!    such minima. For nearly parallel circles the points where the projected rims cross are
+//!    solved in closed form (first harmonic of `ρ²`) and refined by Newton's method as well.
 //!
 //! Parallel planes (`|a × b| ≤ 1e-12`, an error below `1e-12 (R_A + R_B)`) have a closed form: the
 //! height between the planes and the in-plane gap between the rims.
 //!
-//! **Certificate.** For convex sets `d ≥ min_B y·n − max_A x·n` for every unit `n` (a separating
-//! plane), and `max_A x·n = c_a·n + R_a |a × n|`. At the exact answer, with `n` along `y − x`, this
-//! lower bound equals `|y − x|`. A rim-on-face candidate that meets it ends the search before the
-//! rim-on-rim stage (stacked discs, a rim resting on a face); a final result that misses it by more
-//! than `1e-10 L` (`L = R_a + R_b + |c_b − c_a|`) triggers a dense search (512 angles on both
-//! rims). The tests never saw it trigger.
+//! **Certificate.** For convex sets `d ≥ min_B y·n − max_A x·n = −σ(n)` for every unit `n` (a
+//! separating plane; `σ` below), with `max_A x·n = c_a·n + R_a |a × n|` in closed form. At the
+//! exact answer, with `n` along `y − x`, this lower bound equals `|y − x|`. The bound is evaluated
+//! at the candidate's normal — the axis for a face contact, the cross product of the two rim
+//! tangents for a rim pair (exact however short `y − x` is), else `y − x` itself — and at the four
+//! face normals. A rim-on-face candidate that meets it to `1e-13 L` (`L = R_a + R_b + |c_b − c_a|`)
+//! ends the search before the rim-on-rim stage (stacked discs, a rim resting on a face). A final
+//! result that does not, or whose normal is too uncertain for the bound to tell, gets the thorough
+//! search: 512 angles on both rims, each minimum found then searched again in windows 16 times
+//! finer, four levels deep. Every answer is thus either proved exact to `1e-13 L` or comes from
+//! the thorough search; in the tests it ran for 3 of 2700 random pairs (thin lenses, rims nearly
+//! touching) and for none of the floe-like pairs of the timing test.
 //!
 //! # The contact
 //!
@@ -72,12 +82,16 @@
 //!   the part of `A` that went through the face of `B` back through it — the penetrated face's
 //!   normal, towards the side that needs the shorter push;
 //! * the rim-on-rim directions `±(y − x)` (and the common normal of the two rim tangents) at every
-//!   local minimum of the circle–circle distance: rims that have passed through each other.
+//!   local minimum of the circle–circle distance (found as above, with windows three levels deep
+//!   around each): rims that have passed through each other.
 //!
 //! This is the exact penetration depth: the boundary of `M` consists of the four flat faces
 //! (distance `σ(±a)`, `σ(±b)` to the origin) and of sums of rim points, whose points nearest the
-//! origin are local minima of the circle–circle distance. The normal is continuous except where
-//! two directions tie (for instance at the mid-plane between pushing `B` up or down).
+//! origin are local minima of the circle–circle distance. (The tests compare with a brute-force
+//! minimisation of `σ` over the sphere for 300 intersecting pairs, to `3e-16 L`, and check that
+//! the signed distance stays 1-Lipschitz, and the normal continuous, along 150 translations
+//! through touching.) The normal is continuous except where two directions tie, for instance
+//! half-way between pushing `B` out above or below the face of `A`.
 //!
 //! **Coplanar cores.** When both cores lie in one plane of normal `k` (to within
 //! [`COPLANAR_TOLERANCE`]` L`: `|Δc·k| + R|a × b| ≤ 1e-12 L` for `k = b` or `k = a`), the minimal
@@ -98,9 +112,23 @@
 //! No NaN for finite input (a zero axis counts as `z`, a negative or NaN radius as 0, concentric
 //! coplanar discs get a fixed in-plane normal); the normal is a unit vector; swapping `A` and `B`
 //! gives bit-for-bit the same distance and point and the opposite normal (the pair is put in a
-//! canonical order first). Accuracy: the tests compare with a brute-force reference on 2400
-//! random configurations and check the certificate; errors stay at rounding level, `≲ 1e-13 L`.
-//! Cost: about half a microsecond per pair in release builds (printed by the `timing` test).
+//! canonical order first). All arithmetic is done with `c_a` at the origin, so the accuracy does
+//! not depend on where the discs are.
+//!
+//! *Accuracy* (tests): against a brute-force reference (400 angles on each rim against the other
+//! disc in closed form, golden-section refinement) on 2700 random pairs — generic, nearly and
+//! exactly parallel, nearly and exactly coplanar, perpendicular, small against large, thin lenses
+//! — the distance agrees to `3e-13 L`, and the certificate closes to `1e-12 L`. The common point
+//! of intersecting discs is exact except for nearly parallel ones, where it is only as well
+//! defined as the line where their planes meet (`ε L / |a × b|`, `1e-7 L` at worst in the tests).
+//!
+//! *Cost* per call in a release build (the `timing` test prints it; run it alone, as
+//! `cargo test --release -p floe-contact disc_contact::tests::timing -- --nocapture`, since the
+//! other tests run beside it; measured on a shared, loaded 2-core machine): exactly coplanar floes
+//! ≈ 0.04 µs; generic poses within contact range ≈ 0.4 µs (most are certified after step 2);
+//! stacked tilted floes ≈ 0.6 µs; tilted floes rim to rim ≈ 0.9 µs (the rim-on-rim search:
+//! 24 samples and about five Newton steps); intersecting cores, which need the penetration depth,
+//! ≈ 6 µs.
 
 use super::math::Vector;
 
@@ -117,21 +145,26 @@ const PARALLEL_SIN: f64 = 1e-12;
 /// candidates rather than from the difference of two nearly equal points.
 const TINY_DISTANCE: f64 = 1e-9;
 
-/// Gap of the separating-plane certificate, relative to `L`, above which the dense search runs.
-const CERTIFICATE_TOLERANCE: f64 = 1e-10;
+/// Gap of the separating-plane certificate, relative to `L`, above which the thorough search
+/// runs (see `Pair::certified`).
+const CERTIFICATE_TOLERANCE: f64 = 1e-13;
 
 /// Angles sampled on the smaller rim before the Newton refinement.
-const SAMPLES: usize = 32;
+const SAMPLES: usize = 24;
 
-/// Angles sampled on each rim by the dense fallback search.
+/// Angles sampled on each rim by the thorough search.
 const DENSE_SAMPLES: usize = 512;
 
 /// Most local minima of the circle–circle distance kept (there are at most four).
 const MAX_MINIMA: usize = 8;
 
-/// Levels of finer windows around the minima in the thorough searches (the fallback and the
-/// penetration depth): down to `(3/16)^4 ≈ 1e-3` of the sampling step.
+/// Levels of finer windows around the minima in the thorough search: down to
+/// `(3/16)^4 ≈ 1e-3` of its sampling step.
 const WINDOW_DEPTH: usize = 4;
+
+/// Levels of finer windows in the search for the rim pairs of the penetration depth: down to
+/// `(3/16)^3 ≈ 7e-3` of its sampling step.
+const PENETRATION_WINDOW_DEPTH: usize = 3;
 
 /// A filled circular disc: centre, unit axis (normal of its plane), radius.
 #[derive(Clone, Copy, Debug)]
@@ -215,11 +248,13 @@ struct Pair {
     pa: Vector,
     pb: Vector,
     dist: f64,
-    /// Unit normal from A to B when known in closed form (a face contact).
+    /// Unit normal from A to B when known in closed form (a face or a stationary rim pair).
     normal: Option<Vector>,
+    /// Estimated error of `normal`, rad.
+    normal_error: f64,
     /// Whether the discs intersect (then `pa = pb` is a common point).
     intersect: bool,
-    /// Whether the dense fallback search ran.
+    /// Whether the thorough search ran.
     dense: bool,
 }
 
@@ -230,6 +265,7 @@ impl Pair {
             pb: Vector::zeros(),
             dist: f64::INFINITY,
             normal: None,
+            normal_error: 0.0,
             intersect: false,
             dense: false,
         }
@@ -237,21 +273,38 @@ impl Pair {
 
     /// Keeps `(pa, pb)` if it is closer than the current pair.
     #[inline]
-    fn offer(&mut self, pa: Vector, pb: Vector, normal: Option<Vector>) {
+    fn offer(&mut self, pa: Vector, pb: Vector, normal: Option<Vector>, normal_error: f64) {
         let dist = (pb - pa).norm();
         if dist < self.dist {
-            *self = Self { pa, pb, dist, normal, intersect: false, dense: self.dense };
+            *self = Self { pa, pb, dist, normal, normal_error, intersect: false, dense: self.dense };
         }
     }
 
-    /// `|pb − pa|` minus the separating-plane lower bound along its normal: ≥ 0 up to rounding,
-    /// and 0 at the exact closest pair.
-    fn certificate_gap(&self, a: &Disc, b: &Disc) -> f64 {
+    /// Whether the separating-plane certificate proves the pair closest to within
+    /// [`CERTIFICATE_TOLERANCE`]` L`: `|pb − pa|` exceeds the lower bound `−σ(n)` along its normal
+    /// by no more than that, and the normal is known well enough for the bound to tell.
+    ///
+    /// A normal taken from a short difference `pb − pa` is only good to `δn ≈ 1e-14 L/d`, one
+    /// from the rim tangents to `1e-15/sin γ` (`γ` the angle between them); the bound is flat at
+    /// the optimum, so this blurs it by `R δn²/|axis × n|` for each disc, but by up to `R δn` near
+    /// a face normal, where `σ` has a corner. Face normals are exact.
+    fn certified(&self, a: &Disc, b: &Disc, scale: f64) -> bool {
         if !(self.dist > 0.0 && self.dist.is_finite()) {
-            return f64::INFINITY;
+            return false;
+        }
+        let tolerance = CERTIFICATE_TOLERANCE * scale;
+        // The four face normals, exact: where the closest points sit on a face (nearly parallel
+        // discs whose projections overlap) the best bound is one of them.
+        let face = [a.n, -a.n, b.n, -b.n].iter().map(|n| -overlap(a, b, n)).fold(f64::NEG_INFINITY, f64::max);
+        if self.dist - face <= tolerance {
+            return true;
         }
         let n = self.normal.unwrap_or_else(|| (self.pb - self.pa) / self.dist);
-        self.dist + overlap(a, b, &n)
+        let gap = self.dist + overlap(a, b, &n);
+        let dn = if self.normal.is_some() { self.normal_error } else { 1e-14 * scale / self.dist };
+        let term = |disc: &Disc| if dn > 0.0 { disc.r * dn.min(dn * dn / disc.n.cross(&n).norm()) } else { 0.0 };
+        let blur = term(a) + term(b);
+        blur <= tolerance && gap <= tolerance + blur
     }
 }
 
@@ -319,7 +372,7 @@ impl RimSearch {
         let (s, c) = phi.sin_cos();
         let x = self.c1 + (self.u1 * c + self.v1 * s) * self.r1;
         let w = self.p0 + self.p1 * c + self.p2 * s;
-        let rho = w.x.hypot(w.y);
+        let rho = (w.x * w.x + w.y * w.y).sqrt();
         let y = if rho > 0.0 {
             self.c2 + (self.u2 * w.x + self.v2 * w.y) * (self.r2 / rho)
         } else {
@@ -328,10 +381,12 @@ impl RimSearch {
         (x, y)
     }
 
-    /// Root of `h′` in `[lo, hi]`, where `h′(lo) < 0 ≤ h′(hi)`: Newton steps on `h′`, bisection
-    /// whenever a step would leave the bracket or shrink too slowly. Returns `(φ, h(φ))`.
-    fn refine(&self, mut lo: f64, mut hi: f64) -> (f64, f64) {
-        let mut x = 0.5 * (lo + hi);
+    /// Root of `h′` in `[lo, hi]`, where `h′(lo) = g_lo < 0 ≤ h′(hi) = g_hi`: from the secant
+    /// point, Newton steps on `h′`, bisection whenever a step would leave the bracket or shrink too
+    /// slowly. Returns `(φ, h(φ))`.
+    fn refine(&self, mut lo: f64, mut hi: f64, g_lo: f64, g_hi: f64) -> (f64, f64) {
+        let t = -g_lo / (g_hi - g_lo);
+        let mut x = lo + (hi - lo) * if t > 0.0 && t < 1.0 { t } else { 0.5 };
         let (s, c) = x.sin_cos();
         let (mut f, mut g, mut gp) = self.eval(c, s);
         let mut dx_old = hi - lo;
@@ -350,9 +405,15 @@ impl RimSearch {
             let dx = if newton { g / gp } else { x - 0.5 * (lo + hi) };
             dx_old = dx;
             x -= dx;
+            // A Newton step this short leaves an error of its square (rounding makes `h′` noisy
+            // closer in, where waiting for shorter steps would only bisect); `h` there is the
+            // quadratic model's.
+            if newton && dx.abs() <= 1e-9 {
+                return (x, f - 0.5 * g * dx);
+            }
             let (s, c) = x.sin_cos();
             (f, g, gp) = self.eval(c, s);
-            if dx.abs() <= 1e-15 * (1.0 + x.abs()) || hi - lo <= 1e-15 * (1.0 + x.abs()) {
+            if hi - lo <= 1e-14 {
                 break;
             }
         }
@@ -385,7 +446,7 @@ impl RimSearch {
             let k1 = (k + 1) % N;
             if g[k] < 0.0 && g[k1] >= 0.0 {
                 let lo = k as f64 * step;
-                let (phi, value) = self.refine(lo, lo + step);
+                let (phi, value) = self.refine(lo, lo + step, g[k], g[k1]);
                 found.add(value, phi);
                 covered |= k == best_k || k1 == best_k;
             }
@@ -399,6 +460,7 @@ impl RimSearch {
                 found.add(h[best_k], best_k as f64 * step);
             }
         }
+        self.crossing_seeds(&mut found);
         if depth > 0 {
             let coarse = found;
             for &(_, phi) in &coarse.list[..coarse.count] {
@@ -410,6 +472,60 @@ impl RimSearch {
             *o = f.1;
         }
         found.count
+    }
+
+    /// Minima next to the points where the rim of circle 1, seen along the axis of circle 2,
+    /// crosses circle 2. For nearly parallel circles whose projections overlap in a thin lens,
+    /// the two crossings are close together, each next to a minimum of `h` (the corners of the
+    /// lens), and one sampling step may hold both. With the in-plane offset of `X(φ)` written
+    /// `p₀ + p₁ cos φ + p₂ sin φ`, the first harmonic of `ρ²` gives the crossings in closed form;
+    /// Newton's method on `h′` from there finds the minima.
+    fn crossing_seeds(&self, found: &mut Minima) {
+        let (p0, p1, p2) = (self.p0.xy(), self.p1.xy(), self.p2.xy());
+        // Nearly parallel: p₁ and p₂ nearly orthogonal, of nearly the radius r₁.
+        let r1 = self.r1;
+        if !((p1.norm_squared() - p2.norm_squared()).abs() < 0.2 * r1 * r1 && p1.dot(&p2).abs() < 0.1 * r1 * r1) {
+            return;
+        }
+        let (k1, k2) = (2.0 * p0.dot(&p1), 2.0 * p0.dot(&p2));
+        let amplitude = k1.hypot(k2);
+        let mean = p0.norm_squared() + 0.5 * (p1.norm_squared() + p2.norm_squared());
+        if amplitude.is_nan() || amplitude <= 0.0 {
+            return;
+        }
+        let cos = (self.r2 * self.r2 - mean) / amplitude;
+        if cos.abs() > 1.0 {
+            return;
+        }
+        let (centre, spread) = (k2.atan2(k1), cos.acos());
+        for seed in [centre - spread, centre + spread] {
+            if let Some((phi, value)) = self.newton_from(seed) {
+                found.add(value, phi);
+            }
+        }
+    }
+
+    /// Newton's method on `h′` from `x`, while `h″ > 0` and the steps shrink: a local minimum
+    /// `(φ, h(φ))`, or `None`.
+    fn newton_from(&self, mut x: f64) -> Option<(f64, f64)> {
+        let mut dx_old = f64::INFINITY;
+        for _ in 0..30 {
+            let (s, c) = x.sin_cos();
+            let (f, g, gp) = self.eval(c, s);
+            if gp.is_nan() || gp <= 0.0 {
+                return None;
+            }
+            let dx = g / gp;
+            if dx_old.is_finite() && (dx.is_nan() || dx.abs() >= 0.5 * dx_old.min(0.3)) {
+                return None;
+            }
+            x -= dx;
+            if dx.abs() <= 1e-9 {
+                return Some((x, f - 0.5 * g * dx));
+            }
+            dx_old = dx.abs();
+        }
+        None
     }
 
     /// Samples `h′` 16 times over `[centre − half, centre + half]`, refines every bracket of a
@@ -425,7 +541,7 @@ impl RimSearch {
             let (s, c) = phi.sin_cos();
             let (_, g, _) = self.eval(c, s);
             if previous < 0.0 && g >= 0.0 {
-                let (p, value) = self.refine(phi - step, phi);
+                let (p, value) = self.refine(phi - step, phi, previous, g);
                 found.add(value, p);
                 local[n_local] = p;
                 n_local += 1;
@@ -486,24 +602,56 @@ fn face_normal(x: &Disc, y: &Disc, p: &Vector) -> Option<Vector> {
     (height != 0.0).then(|| y.n * -height.signum())
 }
 
+/// Unit normal from `x` to `y` for a stationary pair of rim points `p`, `q`, and its estimated
+/// error: `q − p` is normal to both rim tangents, so it lies along their cross product, which has
+/// no rounding from the shortness of `q − p`. `None` when the tangents are nearly parallel (then
+/// the bound `σ` is smooth at the normal and the difference is good enough) or disagree with
+/// `q − p`.
+#[inline]
+fn rim_normal(x: &Disc, y: &Disc, p: &Vector, q: &Vector) -> Option<(Vector, f64)> {
+    let tx = x.n.cross(&(p - x.c));
+    let ty = y.n.cross(&(q - y.c));
+    let nt = tx.cross(&ty);
+    let l = nt.norm();
+    let diff = q - p;
+    let dist = diff.norm();
+    let sin_gamma = l / (tx.norm() * ty.norm());
+    if !(sin_gamma > 1e-2 && dist > 0.0) {
+        return None;
+    }
+    let n = nt * (diff.dot(&nt).signum() / l);
+    (n.dot(&diff) > dist * (1.0 - 1e-6)).then_some((n, 1e-15 / sin_gamma))
+}
+
 /// Offers the two support points of `x` along `±y.n` against the disc `y` (rim on face), as a
 /// pair from A to B (`x` is A when `x_is_a`).
 fn offer_rim_on_face(x: &Disc, y: &Disc, x_is_a: bool, best: &mut Pair) {
     for sign in [1.0, -1.0] {
         let Some(p) = x.rim_towards(&(y.n * sign)) else { continue };
-        offer_against_disc(x, y, p, x_is_a, best);
+        offer_against_disc(x, y, p, x_is_a, false, best);
     }
 }
 
 /// Offers the point `p` of `x` and its closest point on the disc `y`, as a pair from A to B.
+/// For a `stationary` pair of rim points (a local minimum of the circle–circle distance) the
+/// normal is the common normal of the two rim tangents, exact however short `q − p` is.
 #[inline]
-fn offer_against_disc(x: &Disc, y: &Disc, p: Vector, x_is_a: bool, best: &mut Pair) {
+fn offer_against_disc(x: &Disc, y: &Disc, p: Vector, x_is_a: bool, stationary: bool, best: &mut Pair) {
     let (q, inside) = y.closest(&p);
-    let normal = if inside { face_normal(x, y, &p) } else { None };
+    // A stationary rim pair whose point q rounds to just inside the rim (the corner of a thin
+    // lens of nearly parallel discs) keeps the rim normal: the face normal is off by about the
+    // angle between the discs there.
+    let on_rim = stationary && (!inside || (q - y.c).norm() >= y.r * (1.0 - 1e-9));
+    let rim = if on_rim { rim_normal(x, y, &p, &q) } else { None };
+    let (normal, error) = match rim {
+        Some((n, e)) => (Some(n), e),
+        None if inside => (face_normal(x, y, &p), 0.0),
+        None => (None, 0.0),
+    };
     if x_is_a {
-        best.offer(p, q, normal);
+        best.offer(p, q, normal, error);
     } else {
-        best.offer(q, p, normal.map(|n| -n));
+        best.offer(q, p, normal.map(|n| -n), error);
     }
 }
 
@@ -518,7 +666,7 @@ fn offer_rim_on_rim<const N: usize>(x: &Disc, y: &Disc, x_is_a: bool, depth: usi
     let count = search.minima::<N>(depth, &mut minima);
     for &phi in &minima[..count] {
         let (p, _) = search.points(phi);
-        offer_against_disc(x, y, p, x_is_a, best);
+        offer_against_disc(x, y, p, x_is_a, true, best);
     }
 }
 
@@ -537,7 +685,7 @@ fn parallel_pair(a: &Disc, b: &Disc, d: &Vector) -> Pair {
     let (pb, _) = b.closest(&pa);
     let dist = (pb - pa).norm();
     let normal = (overlapping && h != 0.0).then(|| k * h.signum());
-    Pair { pa, pb, dist, normal, intersect: overlapping && dist == 0.0, dense: false }
+    Pair { pa, pb, dist, normal, normal_error: 0.0, intersect: overlapping && dist == 0.0, dense: false }
 }
 
 /// The two discs moved so that `a` is centred at the origin, and the shift: every computation
@@ -561,7 +709,7 @@ fn closest_pair_local(a: &Disc, b: &Disc) -> Pair {
     let scale = a.r + b.r + d.norm();
     let cross = a.n.cross(&b.n);
     let sin_t = cross.norm();
-    if !(sin_t > PARALLEL_SIN) {
+    if sin_t.is_nan() || sin_t <= PARALLEL_SIN {
         return parallel_pair(a, b, &d);
     }
     // 1. Intersection: chords cut by the line L = {x : a·(x − c_a) = 0, b·(x − c_b) = 0}, of
@@ -578,25 +726,22 @@ fn closest_pair_local(a: &Disc, b: &Disc) -> Pair {
         let hi = half_a.min(t_b + half_b);
         if lo <= hi {
             let m = a.c + line.cross(&a.n) * s_a + line * (0.5 * (lo + hi));
-            return Pair { pa: m, pb: m, dist: 0.0, normal: None, intersect: true, dense: false };
+            return Pair { pa: m, pb: m, dist: 0.0, normal: None, normal_error: 0.0, intersect: true, dense: false };
         }
     }
     // 2. Rim on face, both ways; certified, it is the answer.
     let mut best = Pair::none();
     offer_rim_on_face(a, b, true, &mut best);
     offer_rim_on_face(b, a, false, &mut best);
-    if best.normal.is_some() && best.certificate_gap(a, b) <= CERTIFICATE_TOLERANCE * scale {
+    if best.normal.is_some() && best.certified(a, b, scale) {
         return best;
     }
     // 3. Rim on rim, parametrising the smaller circle.
     let a_small = a.r <= b.r;
     let (small, large) = if a_small { (a, b) } else { (b, a) };
     offer_rim_on_rim::<SAMPLES>(small, large, a_small, 0, &mut best);
-    // The direction of a short difference `pb − pa` carries a rounding error of about
-    // `1e-14 L / d`, and the certificate is first order in it where σ has a corner (face-like
-    // optima of nearly parallel discs): allow for that.
-    let allowed = CERTIFICATE_TOLERANCE * scale + 1e-14 * scale * scale / best.dist;
-    if best.dist > TINY_DISTANCE * scale && best.certificate_gap(a, b) > allowed {
+    // Not certified (or too close to tell): the thorough search, on both rims.
+    if !best.certified(a, b, scale) {
         offer_rim_on_rim::<DENSE_SAMPLES>(a, b, true, WINDOW_DEPTH, &mut best);
         offer_rim_on_rim::<DENSE_SAMPLES>(b, a, false, WINDOW_DEPTH, &mut best);
         best.dense = true;
@@ -649,7 +794,7 @@ fn min_overlap(a: &Disc, b: &Disc, pair: &Pair) -> (Vector, f64) {
         let (x, y, x_is_a) = if a.r <= b.r { (a, b, true) } else { (b, a, false) };
         let search = RimSearch::new(x, y);
         let mut minima = [0.0; MAX_MINIMA];
-        let count = search.minima::<SAMPLES>(WINDOW_DEPTH + 1, &mut minima);
+        let count = search.minima::<SAMPLES>(PENETRATION_WINDOW_DEPTH, &mut minima);
         for &phi in &minima[..count] {
             let (p, q) = search.points(phi);
             let (pa, pb) = if x_is_a { (p, q) } else { (q, p) };
@@ -864,14 +1009,14 @@ mod tests {
         }
     }
 
-    /// Random pair of discs; category `i % 8`: generic, near-parallel, exactly parallel,
-    /// near-coplanar, exactly coplanar, perpendicular, small against large.
+    /// Random pair of discs; category `i % 9`: generic (0, 1), near-parallel, exactly parallel,
+    /// near-coplanar, exactly coplanar, perpendicular, small against large, thin lens.
     fn random_config(rng: &mut Lcg, i: usize) -> Config {
         let ca = Vector::new(rng.range(-3.0, 3.0), rng.range(-3.0, 3.0), rng.range(-3.0, 3.0));
         let a = rng.unit();
         let (mut ra, mut rb) = (radius(rng), radius(rng));
-        let flip = if rng.next() % 2 == 0 { 1.0 } else { -1.0 };
-        let (b, offset) = match i % 8 {
+        let flip = if rng.next() & 1 == 0 { 1.0 } else { -1.0 };
+        let (b, offset) = match i % 9 {
             0 | 1 => (rng.unit(), rng.unit() * (ra + rb) * rng.range(0.0, 1.3)),
             2 => {
                 let b = rotate(&(a * flip), &rng.perpendicular(&a), rng.log(-13.0, -2.0));
@@ -879,7 +1024,7 @@ mod tests {
                 (b, rng.perpendicular(&a) * (ra + rb) * rng.range(0.0, 1.3) + a * h)
             }
             3 => {
-                let h = if rng.next() % 4 == 0 { 0.0 } else { rng.range(-1.0, 1.0) * rng.log(-6.0, 0.0) * (ra + rb) };
+                let h = if rng.next() & 3 == 0 { 0.0 } else { rng.range(-1.0, 1.0) * rng.log(-6.0, 0.0) * (ra + rb) };
                 (a * flip, rng.perpendicular(&a) * (ra + rb) * rng.range(0.0, 1.3) + a * h)
             }
             4 => {
@@ -892,9 +1037,16 @@ mod tests {
                 let b = rotate(&rng.perpendicular(&a), &rng.unit(), rng.range(-1.0, 1.0) * rng.log(-8.0, -1.0));
                 (b, rng.unit() * (ra + rb) * rng.range(0.0, 1.1))
             }
+            8 => {
+                // Nearly parallel discs stacked with their projections overlapping in a thin lens:
+                // the rims pass each other twice within a short arc.
+                let b = rotate(&(a * flip), &rng.perpendicular(&a), rng.log(-7.0, -1.0));
+                let rho = (ra + rb) * (1.0 - rng.log(-6.0, -1.0));
+                (b, rng.perpendicular(&a) * rho + a * rng.range(-1.0, 1.0) * rng.log(-6.0, -1.0) * (ra + rb))
+            }
             _ => {
                 rb = ra.max(0.1) * rng.log(-2.5, -1.0);
-                if rng.next() % 2 == 0 {
+                if rng.next() & 1 == 0 {
                     std::mem::swap(&mut ra, &mut rb);
                 }
                 (rng.unit(), rng.unit() * ra.max(rb) * rng.range(0.0, 1.2))
@@ -997,7 +1149,7 @@ mod tests {
         let mut rng = Lcg(0x5eed_d15c);
         let (mut worst_ref, mut worst_cert, mut worst_witness) = (0.0f64, 0.0f64, 0.0f64);
         let (mut dense, mut intersecting, mut certified) = (0, 0, 0);
-        let n_configs = 2400;
+        let n_configs = 2700;
         for i in 0..n_configs {
             let c = random_config(&mut rng, i);
             let (x, y, d) = c.closest();
@@ -1015,9 +1167,6 @@ mod tests {
             assert!(wa.max(wb).max(wd) <= allowed, "witnesses {wa:e} {wb:e} {wd:e} {c:?}");
             // Brute force.
             let r = reference(&c);
-            if (d - r).abs() / size > 1e-11 {
-                println!("DEBUG d {d:e} ref {r:e} diff {:e} {c:?}", d - r);
-            }
             worst_ref = worst_ref.max((d - r).abs() / size);
             assert!((d - r).abs() <= 1e-8 * size, "d = {d}, reference {r}, {c:?}");
             // Separating-plane certificate: the distance is also a lower bound.
@@ -1042,14 +1191,15 @@ mod tests {
             } else {
                 (da, db)
             };
-            dense += closest_pair(&p, &q).dense as usize;
+            let pr = closest_pair(&p, &q);
+            dense += pr.dense as usize;
         }
         println!(
             "{n_configs} configurations ({intersecting} intersecting, {certified} certified): max |d − reference| = \
              {worst_ref:.2e} L, max certificate gap = {worst_cert:.2e} L, max witness error = {worst_witness:.2e} L, \
-             dense fallback {dense} times"
+             thorough search {dense} times"
         );
-        assert!(dense <= n_configs / 200, "dense fallback ran {dense} times");
+        assert!(dense <= n_configs / 200, "thorough search ran {dense} times");
     }
 
     fn config(ca: [f64; 3], a: [f64; 3], ra: f64, cb: [f64; 3], b: [f64; 3], rb: f64) -> Config {
@@ -1211,6 +1361,31 @@ mod tests {
         }
     }
 
+    /// Random pair for the tests of intersecting cores (tilts of at least 0.01 rad between the
+    /// discs): `kind % 3` gives a generic pose, tilted floes edge to edge, or tilted floes
+    /// stacked, overlapping in projection.
+    fn tilted_pair(rng: &mut Lcg, kind: usize) -> Config {
+        let kind = kind % 3;
+        if kind == 0 {
+            let mut c = random_config(rng, 0);
+            c.ra = c.ra.max(0.1);
+            c.rb = c.rb.max(0.1);
+            return c;
+        }
+        let k = rng.unit();
+        let e = rng.perpendicular(&k);
+        let (ra, rb) = (rng.range(0.3, 1.5), rng.range(0.3, 1.5));
+        let a = rotate(&k, &rng.perpendicular(&k), rng.range(0.01, 0.3));
+        let b = rotate(&-k, &rng.perpendicular(&k), rng.range(0.01, 0.3));
+        let offset = if kind == 1 {
+            e * (ra + rb + rng.range(-0.3, 0.1) * ra.min(rb)) + k * rng.range(-0.1, 0.1)
+        } else {
+            e * rng.range(0.0, ra + rb) + k * rng.range(-0.05, 0.2)
+        };
+        let ca = Vector::new(rng.range(-2.0, 2.0), rng.range(-2.0, 2.0), rng.range(-2.0, 2.0));
+        Config { ca, a, ra, cb: ca + offset, b, rb }
+    }
+
     /// Brute-force penetration depth: `min σ(n)` over 6000 directions, then a pattern search.
     fn ref_min_overlap(a: &Disc, b: &Disc) -> f64 {
         let sigma = |n: &Vector| overlap(a, b, &n.normalize());
@@ -1251,11 +1426,11 @@ mod tests {
     fn intersecting_cores_penetration_depth() {
         let mut rng = Lcg(1234);
         let (mut found, mut worst) = (0, 0.0f64);
-        while found < 150 {
-            let c = random_config(&mut rng, 0);
+        while found < 300 {
+            let c = tilted_pair(&mut rng, found);
             let (_, _, d) = c.closest();
             let (a, b) = c.discs();
-            if d > 0.0 || a.r == 0.0 || b.r == 0.0 || a.n.cross(&b.n).norm() < 1e-3 {
+            if d > 0.0 || a.n.cross(&b.n).norm() < 1e-3 {
                 continue;
             }
             found += 1;
@@ -1300,10 +1475,10 @@ mod tests {
         // (it may turn further in, where the cheapest way out changes).
         let mut rng = Lcg(4321);
         let mut sweeps = 0;
-        while sweeps < 60 {
-            let mut c = random_config(&mut rng, 0);
+        while sweeps < 150 {
+            let mut c = tilted_pair(&mut rng, sweeps);
             let (a, b) = c.discs();
-            if a.r < 0.1 || b.r < 0.1 || a.n.cross(&b.n).norm() < 1e-2 {
+            if a.n.cross(&b.n).norm() < 1e-2 {
                 continue;
             }
             let (x, y, d) = c.closest();
@@ -1396,50 +1571,110 @@ mod tests {
 
     #[test]
     fn timing() {
+        // Per-call cost of the contact on the configurations the narrow phase sees: pairs whose
+        // cores are within 2r of each other (r = 0.05 R) in the typical floe poses, and, apart,
+        // intersecting cores and the random mixture of the accuracy test.
         let mut rng = Lcg(2024);
-        // Mostly pairs in contact range, as the narrow phase sees them: near-coplanar floes side
-        // by side, tilted floes, stacked floes, generic poses.
-        let configs: Vec<Config> = (0..4096)
-            .map(|i| {
-                let mut c = random_config(&mut rng, i);
-                if c.ra == 0.0 {
-                    c.ra = 0.5;
+        let r = 0.05;
+        let n = 4096;
+        let mut sets: Vec<(&str, Vec<Config>)> = Vec::new();
+        // Floes side by side, tilted by up to 0.05 rad, rims within 2r.
+        sets.push((
+            "floes edge to edge, tilted",
+            (0..n)
+                .map(|_| {
+                    let k = rng.unit();
+                    let e = rng.perpendicular(&k);
+                    let (ra, rb) = (rng.range(0.5, 1.5), rng.range(0.5, 1.5));
+                    let b = rotate(&k, &rng.perpendicular(&k), rng.range(0.0, 0.05));
+                    let a = rotate(&k, &rng.perpendicular(&k), rng.range(0.0, 0.05));
+                    Config { ca: Vector::zeros(), a, ra, cb: e * (ra + rb + rng.range(0.0, 2.0 * r)), b, rb }
+                })
+                .collect(),
+        ));
+        // Exactly coplanar floes (a planar simulation).
+        sets.push((
+            "floes edge to edge, coplanar",
+            (0..n)
+                .map(|_| {
+                    let (ra, rb) = (rng.range(0.5, 1.5), rng.range(0.5, 1.5));
+                    let e = rng.perpendicular(&Vector::z());
+                    Config {
+                        ca: Vector::zeros(),
+                        a: Vector::z(),
+                        ra,
+                        cb: e * (ra + rb + rng.range(-r, 2.0 * r)),
+                        b: Vector::z(),
+                        rb,
+                    }
+                })
+                .collect(),
+        ));
+        // Rafted floes: one on the other, tilted, overlapping in projection.
+        sets.push((
+            "floes stacked, tilted",
+            (0..n)
+                .map(|_| {
+                    let k = rng.unit();
+                    let (ra, rb) = (rng.range(0.5, 1.5), rng.range(0.5, 1.5));
+                    let b = rotate(&k, &rng.perpendicular(&k), rng.range(0.0, 0.1));
+                    let offset = rng.perpendicular(&k) * rng.range(0.0, ra + rb) + k * rng.range(0.2 * r, 3.0 * r);
+                    Config { ca: Vector::zeros(), a: k, ra, cb: offset, b, rb }
+                })
+                .collect(),
+        ));
+        // Generic poses, cores within 2r.
+        sets.push((
+            "generic poses",
+            (0..n)
+                .map(|i| loop {
+                    let mut c = random_config(&mut rng, 9 * i);
+                    c.ra = c.ra.max(0.2);
+                    c.rb = c.rb.max(0.2);
+                    let d = c.closest().2;
+                    if d > 0.0 && d < 2.0 * r {
+                        break c;
+                    }
+                })
+                .collect(),
+        ));
+        // Intersecting cores (overlap deeper than 2r): the penetration depth.
+        sets.push((
+            "intersecting cores",
+            (0..n)
+                .map(|i| loop {
+                    let c = random_config(&mut rng, 9 * i);
+                    if c.ra > 0.0 && c.rb > 0.0 && c.closest().2 == 0.0 {
+                        break c;
+                    }
+                })
+                .collect(),
+        ));
+        sets.push(("accuracy-test mixture", (0..n).map(|i| random_config(&mut rng, i)).collect()));
+        let rounds = if cfg!(debug_assertions) { 1 } else { 20 };
+        for (label, configs) in &sets {
+            let run = |f: &dyn Fn(&Config) -> f64| {
+                let start = std::time::Instant::now();
+                let mut sum = 0.0;
+                for _ in 0..rounds {
+                    for c in configs {
+                        sum += f(std::hint::black_box(c));
+                    }
                 }
-                c
-            })
-            .collect();
-        let n_rounds = if cfg!(debug_assertions) { 1 } else { 20 };
-        let time = |label: &str, f: &dyn Fn(&Config) -> f64| {
-            let start = std::time::Instant::now();
-            let mut sum = 0.0;
-            for _ in 0..n_rounds {
-                for c in &configs {
-                    sum += f(std::hint::black_box(c));
-                }
-            }
-            let ns = start.elapsed().as_secs_f64() * 1e9 / (n_rounds * configs.len()) as f64;
-            println!("{label}: {ns:.0} ns per call (checksum {sum:.3})");
-        };
-        time("disc_disc_closest_points, mixed", &|c| c.closest().2);
-        time("dilated_disc_contact, mixed", &|c| c.contact(0.05, 0.05).map_or(0.0, |r| r.2));
-        let coplanar_ish: Vec<Config> = (0..4096)
-            .map(|_| {
-                let k = rng.unit();
-                let e = rng.perpendicular(&k);
-                let (ra, rb) = (rng.range(0.5, 1.5), rng.range(0.5, 1.5));
-                let b = rotate(&k, &rng.perpendicular(&k), rng.range(0.0, 0.05));
-                let ca = Vector::zeros();
-                Config { ca, a: k, ra, cb: ca + e * (ra + rb + rng.range(-0.05, 0.05)), b, rb }
-            })
-            .collect();
-        let start = std::time::Instant::now();
-        let mut sum = 0.0;
-        for _ in 0..n_rounds {
-            for c in &coplanar_ish {
-                sum += std::hint::black_box(c).contact(0.05, 0.05).map_or(0.0, |r| r.2);
-            }
+                (start.elapsed().as_secs_f64() * 1e9 / (rounds * configs.len()) as f64, sum)
+            };
+            let dense = configs
+                .iter()
+                .filter(|c| {
+                    let (a, b) = c.discs();
+                    closest_pair(&a, &b).dense
+                })
+                .count();
+            let intersecting = configs.iter().filter(|c| c.closest().2 == 0.0).count();
+            println!("{label}: thorough search {dense}, intersecting cores {intersecting} of {}", configs.len());
+            let (closest, s1) = run(&|c| c.closest().2);
+            let (contact, s2) = run(&|c| c.contact(r, r).map_or(0.0, |x| x.2));
+            println!("{label:>30}: disc_disc_closest_points {closest:6.0} ns, dilated_disc_contact {contact:6.0} ns per call (checksums {s1:.3}, {s2:.3})");
         }
-        let ns = start.elapsed().as_secs_f64() * 1e9 / (n_rounds * coplanar_ish.len()) as f64;
-        println!("dilated_disc_contact, tilted floes edge to edge: {ns:.0} ns per call (checksum {sum:.3})");
     }
 }

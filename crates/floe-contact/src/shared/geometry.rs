@@ -24,6 +24,9 @@ pub fn deepest_contact(a: &RigidBody, b: &RigidBody, prediction: f64) -> Option<
     if let (Some(ra), Some(rb)) = (a.shape.ball_radius(), b.shape.ball_radius()) {
         return ball_ball(&a.state.com, ra, &b.state.com, rb, prediction);
     }
+    if let Some(found) = super::round_pairs::round_pair_contact(a, b, prediction) {
+        return found;
+    }
     if let (Some(r), Some((p, n))) = (a.shape.ball_radius(), half_space_plane(b)) {
         return ball_plane(&a.state.com, r, &p, &n, prediction);
     }
@@ -119,6 +122,10 @@ pub fn manifold_contacts(
     }
     let ball_and_plane = (a.shape.ball_radius().is_some() && is_half_space(b))
         || (is_half_space(a) && b.shape.ball_radius().is_some());
+    if let Some(found) = super::round_pairs::round_pair_contact(a, b, prediction) {
+        out.extend(found);
+        return;
+    }
     if ball_and_plane {
         out.extend(deepest_contact(a, b, prediction));
         return;
