@@ -508,7 +508,9 @@ def test_keyboard_interrupt_stops_a_run_and_keeps_a_consistent_state():
     t0 = time.perf_counter()
     sim.step(200)
     per_step = (time.perf_counter() - t0) / 200
-    until = sim.time + sim.dt * 10.0 / max(per_step, 1e-7)  # ~10 s of wall time
+    # Far more than 0.3 s of wall time (a run steps faster than step(n), which enters the pool
+    # once per step, so allow for that).
+    until = sim.time + sim.dt * 100.0 / max(per_step, 1e-7)
     timer = threading.Timer(0.3, signal.pthread_kill, (threading.main_thread().ident, signal.SIGINT))
     t0 = time.perf_counter()
     timer.start()

@@ -276,7 +276,6 @@ macro_rules! body_bindings {
             use pyo3::prelude::*;
             use pyo3::types::PyTuple;
             use std::sync::Arc;
-            use std::time::Instant;
 
             /// How the body moves; trajectory samples are given as body-frame origins after the
             /// start pose `(origin, rotation)` at t = 0, and become centres of mass here.
@@ -604,14 +603,7 @@ macro_rules! body_bindings {
                     let mut left = n;
                     stepping(|| {
                         run_detached(py, |slice| {
-                            let start = Instant::now();
-                            while left > 0 {
-                                sim.step()?;
-                                left -= 1;
-                                if start.elapsed() >= slice {
-                                    break;
-                                }
-                            }
+                            left -= sim.steps_for(left, slice)?;
                             Ok(left == 0)
                         })
                     })

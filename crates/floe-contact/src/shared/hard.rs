@@ -11,10 +11,18 @@
 //! step is stopped at the surface (speculative contact: no tunnelling). Remaining overlap is
 //! removed by a bounded shift of the positions (no velocity, so no energy gain). An optional
 //! Coulomb impulse acts along the tangential velocity, capped by μ times the normal impulse.
+//!
+//! The sweeps run on a compact copy of the bodies in contact (inverse masses and world inverse
+//! inertias with the locks applied, velocities) and of the points (lever arms, moments and the
+//! response `K` of each point, computed once per step), so an update costs a few dozen flops;
+//! the velocities go back to the bodies at the end.
 
 use super::body::RigidBody;
 use super::geometry::ContactPoint;
-use super::math::Vector;
+use super::math::{
+    angular_cross, angular_dot, angular_matrix, inertia_apply, moment, AngularInertia, AngularVector, Matrix, Vector,
+    DIM,
+};
 
 /// Settings of the impulse solver.
 #[derive(Clone, Copy, Debug, PartialEq)]
@@ -39,8 +47,8 @@ pub struct HardSettings {
 impl Default for HardSettings {
     fn default() -> Self {
         Self {
-            max_iterations: 200,
-            tolerance: 1e-9,
+            max_iterations: 50,
+            tolerance: 1e-6,
             restitution_threshold: 0.0,
             gravity_steps: 2.0,
             correction_fraction: 0.8,
@@ -69,39 +77,13 @@ pub struct ImpulsePoint {
     pub normal_impulse: f64,
     /// Accumulated tangential impulse, N·s.
     pub tangential_impulse: Vector,
-    target: f64,
-    inverse_mass: f64,
-    active: bool,
 }
 
 impl ImpulsePoint {
     /// A point between `a` and `b` with the pair's ε and μ_f.
     pub fn new(a: u32, b: u32, contact: ContactPoint, restitution: f64, friction: f64, size: f64) -> Self {
-        Self {
-            a,
-            b,
-            contact,
-            restitution,
-            friction,
-            size,
-            normal_impulse: 0.0,
-            tangential_impulse: Vector::zeros(),
-            target: 0.0,
-            inverse_mass: 0.0,
-            active: false,
-        }
+        Self { a, b, contact, restitution, friction, size, normal_impulse: 0.0, tangential_impulse: Vector::zeros() }
     }
-}
-
-fn relative_velocity(bodies: &[RigidBody], p: &ImpulsePoint) -> Vector {
-    let x = &p.contact.point;
-    bodies[p.b as usize].velocity_at(x) - bodies[p.a as usize].velocity_at(x)
-}
-
-fn apply(bodies: &mut [RigidBody], p: &ImpulsePoint, j: &Vector) {
-    let x = p.contact.point;
-    bodies[p.b as usize].apply_impulse(j, &x);
-    bodies[p.a as usize].apply_impulse(&(-j), &x);
 }
 
 /// Statistics of one impulse solve.
@@ -113,6 +95,115 @@ pub struct SolveReport {
     pub active_points: usize,
 }
 
+/// How a body answers an impulse during one solve (its pose does not change meanwhile):
+/// `Δv = inverse_mass ∘ j`, `Δω = inverse_inertia (r × j)`, with the locks applied; zero
+/// unless dynamic, so fixed and kinematic bodies keep their velocities.
+#[derive(Clone, Copy)]
+struct Response {
+    /// `1/m` along each free world axis, zero along locked ones.
+    inverse_mass: Vector,
+    /// World inverse inertia with locked rotations zero (the map of `solve_angular`).
+    inverse_inertia: AngularInertia,
+}
+
+impl Response {
+    fn of(body: &RigidBody) -> Self {
+        if !body.is_dynamic() {
+            return Self { inverse_mass: Vector::zeros(), inverse_inertia: AngularInertia::default() };
+        }
+        Self {
+            inverse_mass: body.locks.linear(&Vector::repeat(body.inverse_mass())),
+            inverse_inertia: angular_matrix(|e| body.solve_angular(e)),
+        }
+    }
+}
+
+/// Velocity and angular velocity of a body during a solve.
+#[derive(Clone, Copy)]
+struct Velocity {
+    linear: Vector,
+    angular: AngularVector,
+}
+
+impl Velocity {
+    /// Velocity of the material point at lever arm `r` (4.3).
+    #[inline]
+    fn at(&self, r: &Vector) -> Vector {
+        self.linear + angular_cross(&self.angular, r)
+    }
+}
+
+/// The bodies of the points, in the order they first appear, with their responses and
+/// velocities (the sweeps touch only this compact copy).
+struct Members {
+    /// Compact index of each body, `u32::MAX` for those not taking part.
+    slot: Vec<u32>,
+    /// Body index of each member.
+    body: Vec<u32>,
+    response: Vec<Response>,
+    velocity: Vec<Velocity>,
+}
+
+impl Members {
+    fn new(count: usize) -> Self {
+        Self { slot: vec![u32::MAX; count], body: Vec::new(), response: Vec::new(), velocity: Vec::new() }
+    }
+
+    /// The compact index of body `i`, added on first use.
+    fn slot(&mut self, bodies: &[RigidBody], i: u32) -> u32 {
+        let s = &mut self.slot[i as usize];
+        if *s == u32::MAX {
+            let body = &bodies[i as usize];
+            *s = self.body.len() as u32;
+            self.body.push(i);
+            self.response.push(Response::of(body));
+            self.velocity.push(Velocity { linear: body.state.velocity, angular: body.state.angular_velocity });
+        }
+        *s
+    }
+}
+
+/// An active point as the sweeps see it: lever arms, moments and the answers of both
+/// bodies to unit impulses, precomputed.
+struct Row {
+    /// Index in the points.
+    point: usize,
+    normal: Vector,
+    /// Lever arms `x − com`.
+    arm_a: Vector,
+    arm_b: Vector,
+    /// `r × n`: the normal velocity is `n·(v_b − v_a) + ω_b·(r_b×n) − ω_a·(r_a×n)`.
+    moment_a: AngularVector,
+    moment_b: AngularVector,
+    /// `Δv`, `Δω` of `a` under the unit impulse `−n` (negated) and of `b` under `n`.
+    linear_a: Vector,
+    angular_a: AngularVector,
+    linear_b: Vector,
+    angular_b: AngularVector,
+    /// The point's impulse response `K` (4.21): the change of the relative velocity under a
+    /// unit impulse on `b` (and its opposite on `a`), and `K n`.
+    k: Matrix,
+    k_normal: Vector,
+    /// `Δω` of `a` (negated) and of `b` under unit impulses along the world axes.
+    turn_a: [AngularVector; DIM],
+    turn_b: [AngularVector; DIM],
+    /// `1 / K` along the normal (4.21).
+    effective_mass: f64,
+    /// Normal relative velocity sought, m/s.
+    target: f64,
+    friction: f64,
+    normal_impulse: f64,
+    tangential_impulse: Vector,
+}
+
+/// Consecutive rows of one pair of bodies (compact indices `a`, `b`): a sweep keeps their
+/// velocities at hand while it goes through them.
+struct Block {
+    a: u32,
+    b: u32,
+    rows: std::ops::Range<usize>,
+}
+
 /// Solves the impulses of `points` on `bodies` for a step of `dt` (the new velocities drive
 /// the next step, §4.6), then shifts overlapping bodies apart.
 pub fn resolve_impulses(
@@ -122,74 +213,185 @@ pub fn resolve_impulses(
     settings: &HardSettings,
 ) -> SolveReport {
     let mut report = SolveReport::default();
-    for p in points.iter_mut() {
-        let n = p.contact.normal;
-        let v_n = relative_velocity(bodies, p).dot(&n);
-        let (ba, bb) = (&bodies[p.a as usize], &bodies[p.b as usize]);
-        p.inverse_mass =
-            ba.inverse_effective_mass(&p.contact.point, &n) + bb.inverse_effective_mass(&p.contact.point, &n);
+    let mut members = Members::new(bodies.len());
+    let mut rows = Vec::new();
+    let mut blocks: Vec<Block> = Vec::new();
+    for (index, p) in points.iter_mut().enumerate() {
         p.normal_impulse = 0.0;
         p.tangential_impulse = Vector::zeros();
+        let (a, b) = (members.slot(bodies, p.a), members.slot(bodies, p.b));
+        let (x, n) = (p.contact.point, p.contact.normal);
+        let arm_a = x - bodies[p.a as usize].state.com;
+        let arm_b = x - bodies[p.b as usize].state.com;
+        let (ra, rb) = (&members.response[a as usize], &members.response[b as usize]);
+        let (moment_a, moment_b) = (moment(&arm_a, &n), moment(&arm_b, &n));
+        let (linear_a, linear_b) = (ra.inverse_mass.component_mul(&n), rb.inverse_mass.component_mul(&n));
+        let angular_a = inertia_apply(&ra.inverse_inertia, &moment_a);
+        let angular_b = inertia_apply(&rb.inverse_inertia, &moment_b);
+        let inverse_mass = (linear_a.dot(&n) + angular_dot(&moment_a, &angular_a))
+            + (linear_b.dot(&n) + angular_dot(&moment_b, &angular_b));
+        let v_rel = members.velocity[b as usize].at(&arm_b) - members.velocity[a as usize].at(&arm_a);
+        let v_n = v_rel.dot(&n);
         let gap = p.contact.distance;
-        p.active = p.inverse_mass > 0.0;
+        let mut active = inverse_mass > 0.0;
+        let target;
         if gap <= 0.0 {
-            p.target = if v_n < -settings.restitution_threshold { -p.restitution * v_n } else { 0.0 };
-            p.active &= v_n < 0.0;
+            target = if v_n < -settings.restitution_threshold { -p.restitution * v_n } else { 0.0 };
+            active &= v_n < 0.0;
         } else {
             // Speculative: closing by more than the gap plus half a body in one step.
-            p.target = -gap / dt;
-            p.active &= v_n * dt + gap < -0.5 * p.size;
+            target = -gap / dt;
+            active &= v_n * dt + gap < -0.5 * p.size;
         }
+        if !active {
+            continue;
+        }
+        match blocks.last_mut() {
+            Some(block) if block.a == a && block.b == b => block.rows.end += 1,
+            _ => blocks.push(Block { a, b, rows: rows.len()..rows.len() + 1 }),
+        }
+        let k_normal = (linear_b + angular_cross(&angular_b, &arm_b)) + (linear_a + angular_cross(&angular_a, &arm_a));
+        let axis = |k: usize| Vector::from_fn(|i, _| if i == k { 1.0 } else { 0.0 });
+        let turn_a: [AngularVector; DIM] =
+            std::array::from_fn(|k| inertia_apply(&ra.inverse_inertia, &moment(&arm_a, &axis(k))));
+        let turn_b: [AngularVector; DIM] =
+            std::array::from_fn(|k| inertia_apply(&rb.inverse_inertia, &moment(&arm_b, &axis(k))));
+        let columns: [Vector; DIM] = std::array::from_fn(|k| {
+            (rb.inverse_mass.component_mul(&axis(k)) + angular_cross(&turn_b[k], &arm_b))
+                + (ra.inverse_mass.component_mul(&axis(k)) + angular_cross(&turn_a[k], &arm_a))
+        });
+        rows.push(Row {
+            point: index,
+            normal: n,
+            arm_a,
+            arm_b,
+            moment_a,
+            moment_b,
+            linear_a,
+            angular_a,
+            linear_b,
+            angular_b,
+            k: Matrix::from_fn(|i, k| columns[k][i]),
+            k_normal,
+            turn_a,
+            turn_b,
+            effective_mass: 1.0 / inverse_mass,
+            target,
+            friction: p.friction,
+            normal_impulse: 0.0,
+            tangential_impulse: Vector::zeros(),
+        });
     }
     for sweep in 0..settings.max_iterations {
         report.iterations = sweep + 1;
-        let mut largest: f64 = 0.0;
-        let mut change: f64 = 0.0;
-        for slot in points.iter_mut() {
-            if !slot.active {
-                continue;
-            }
-            let p = *slot;
-            let n = p.contact.normal;
-            let v_rel = relative_velocity(bodies, &p);
-            let v_n = v_rel.dot(&n);
-            let new_impulse = (p.normal_impulse + (p.target - v_n) / p.inverse_mass).max(0.0);
-            let delta = new_impulse - p.normal_impulse;
-            if delta != 0.0 {
-                apply(bodies, &p, &(n * delta));
-                slot.normal_impulse = new_impulse;
-            }
-            change = change.max(delta.abs());
-            largest = largest.max(new_impulse);
-            if p.friction > 0.0 {
-                let p = *slot;
-                let v_rel = relative_velocity(bodies, &p);
-                let v_t = v_rel - n * v_rel.dot(&n);
-                let speed = v_t.norm();
-                if speed > 0.0 {
-                    let t = v_t / speed;
-                    let k_t = bodies[p.a as usize].inverse_effective_mass(&p.contact.point, &t)
-                        + bodies[p.b as usize].inverse_effective_mass(&p.contact.point, &t);
-                    let mut total = p.tangential_impulse - t * (speed / k_t);
-                    let cap = p.friction * p.normal_impulse;
-                    let norm = total.norm();
-                    if norm > cap {
-                        total *= cap / norm;
-                    }
-                    let delta_t = total - p.tangential_impulse;
-                    apply(bodies, &p, &delta_t);
-                    slot.tangential_impulse = total;
-                    change = change.max(delta_t.norm());
-                }
-            }
-        }
-        if change <= settings.tolerance * largest.max(f64::MIN_POSITIVE) {
+        let change = gauss_seidel_sweep(&blocks, &mut rows, &members.response, &mut members.velocity);
+        let allowed = settings.tolerance * change.largest.max(f64::MIN_POSITIVE);
+        if change.normal <= allowed && change.tangential2 <= allowed * allowed {
             break;
         }
     }
-    report.active_points = points.iter().filter(|p| p.active && p.normal_impulse > 0.0).count();
+    for row in &rows {
+        let p = &mut points[row.point];
+        p.normal_impulse = row.normal_impulse;
+        p.tangential_impulse = row.tangential_impulse;
+    }
+    report.active_points = rows.iter().filter(|r| r.normal_impulse > 0.0).count();
+    for (&i, v) in members.body.iter().zip(&members.velocity) {
+        let body = &mut bodies[i as usize];
+        if body.is_dynamic() {
+            body.state.velocity = v.linear;
+            body.state.angular_velocity = v.angular;
+        }
+    }
     correct_positions(bodies, points, settings);
     report
+}
+
+/// Changes in one sweep.
+struct SweepChange {
+    /// Largest change of a normal impulse.
+    normal: f64,
+    /// Largest change of a tangential impulse, squared.
+    tangential2: f64,
+    /// Largest normal impulse.
+    largest: f64,
+}
+
+/// One Gauss–Seidel sweep over the rows: each takes the normal impulse that brings its
+/// normal velocity to the target (the accumulated impulse staying ≥ 0), then, with friction,
+/// the tangential impulse that stops its sliding, the accumulated one capped by μ_f times the
+/// normal one.
+impl Row {
+    /// One projected Gauss–Seidel update of the accumulated normal impulse (kept ≥ 0) for the
+    /// relative normal velocity `v_n`, applied to both velocities; returns the change.
+    #[inline]
+    fn normal_update(&mut self, v_n: f64, va: &mut Velocity, vb: &mut Velocity, change: &mut SweepChange) -> f64 {
+        let new_impulse = (self.normal_impulse + (self.target - v_n) * self.effective_mass).max(0.0);
+        let delta = new_impulse - self.normal_impulse;
+        if delta != 0.0 {
+            vb.linear += self.linear_b * delta;
+            vb.angular += self.angular_b * delta;
+            va.linear -= self.linear_a * delta;
+            va.angular -= self.angular_a * delta;
+            self.normal_impulse = new_impulse;
+        }
+        change.normal = change.normal.max(delta.abs());
+        change.largest = change.largest.max(new_impulse);
+        delta
+    }
+}
+
+fn gauss_seidel_sweep(
+    blocks: &[Block],
+    rows: &mut [Row],
+    response: &[Response],
+    velocity: &mut [Velocity],
+) -> SweepChange {
+    let mut change = SweepChange { normal: 0.0, tangential2: 0.0, largest: 0.0 };
+    for block in blocks {
+        let (a, b) = (block.a as usize, block.b as usize);
+        let (ra, rb) = (&response[a], &response[b]);
+        let (mut va, mut vb) = (velocity[a], velocity[b]);
+        for row in &mut rows[block.rows.clone()] {
+            let n = row.normal;
+            if row.friction > 0.0 {
+                let mut v_rel = vb.at(&row.arm_b) - va.at(&row.arm_a);
+                let v_n = v_rel.dot(&n);
+                let delta = row.normal_update(v_n, &mut va, &mut vb, &mut change);
+                v_rel += row.k_normal * delta;
+                // Along t = v_t/|v_t| the impulse is −|v_t|/K_t; with K_t = v_t·K v_t/|v_t|² that
+                // is −v_t |v_t|²/(v_t·K v_t), free of square roots and normalisation.
+                let v_t = v_rel - n * v_rel.dot(&n);
+                let speed2 = v_t.norm_squared();
+                let k_t = v_t.dot(&(row.k * v_t));
+                if speed2 > 0.0 && k_t > 0.0 {
+                    // `scaled` is `k_t` times the new accumulated impulse, so that the cap test
+                    // need not wait for the division.
+                    let scaled = row.tangential_impulse * k_t - v_t * speed2;
+                    let cap = row.friction * row.normal_impulse;
+                    let norm2 = scaled.norm_squared();
+                    let total =
+                        if norm2 > (cap * k_t) * (cap * k_t) { scaled * (cap / norm2.sqrt()) } else { scaled / k_t };
+                    let delta_t = total - row.tangential_impulse;
+                    vb.linear += rb.inverse_mass.component_mul(&delta_t);
+                    va.linear -= ra.inverse_mass.component_mul(&delta_t);
+                    for k in 0..DIM {
+                        vb.angular += row.turn_b[k] * delta_t[k];
+                        va.angular -= row.turn_a[k] * delta_t[k];
+                    }
+                    row.tangential_impulse = total;
+                    change.tangential2 = change.tangential2.max(delta_t.norm_squared());
+                }
+            } else {
+                let v_n = n.dot(&(vb.linear - va.linear)) + angular_dot(&vb.angular, &row.moment_b)
+                    - angular_dot(&va.angular, &row.moment_a);
+                row.normal_update(v_n, &mut va, &mut vb, &mut change);
+            }
+        }
+        velocity[a] = va;
+        velocity[b] = vb;
+    }
+    change
 }
 
 /// Shifts overlapping bodies apart along the normal of their deepest point: by

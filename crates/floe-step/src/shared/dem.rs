@@ -196,6 +196,21 @@ impl DemSimulation {
         self.peak_overlap
     }
 
+    /// Takes up to `n` steps within `budget` of wall time, entering the thread pool once;
+    /// returns the number taken.
+    pub fn steps_for(&mut self, n: u64, budget: std::time::Duration) -> Result<u64, StepError> {
+        let pool = self.pool.clone();
+        let start = std::time::Instant::now();
+        pool.install(|| {
+            let mut taken = 0;
+            while taken < n && (taken == 0 || start.elapsed() < budget) {
+                self.step_inner(None)?;
+                taken += 1;
+            }
+            Ok(taken)
+        })
+    }
+
     /// Worker threads of this simulation.
     pub fn threads(&self) -> usize {
         self.pool.current_num_threads()
