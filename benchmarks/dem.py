@@ -2,7 +2,8 @@
 - a dense 3D pile of 27³ = 19,683 soft spheres (R = 1 cm, touching on a cubic lattice, μ_f = tan 40°,
   tangential history on),
 - a dense 2D pile of 141² = 19,881 soft discs, likewise,
-- 10³ = 1000 boxes with hard contacts (ε = 0.5, μ_f = 0.3) piling onto a floor,
+- 10³ = 1000 boxes with hard contacts (ε = 0.5, μ_f = 0.3) piling onto a floor (after 40× the
+  settling steps, 0.85 s, so that most are in contact),
 with 1 and 2 threads. Each scene first settles (`--settle` steps), then `--steps` steps are timed.
 
     python benchmarks/dem.py [--steps 200] [--settle 100] [--threads 1,2] [--json out.json]
@@ -72,7 +73,7 @@ def main() -> None:
                             args.steps))
         rows.append(measure("2d disc pile 19881 (soft)", lambda t: sphere_pile(2, t), threads, args.settle,
                             args.steps))
-        rows.append(measure("3d boxes 1000 (hard)", box_pile, threads, 4 * args.settle, args.steps))
+        rows.append(measure("3d boxes 1000 (hard)", box_pile, threads, 40 * args.settle, args.steps))
     if args.json:
         with open(args.json, "w") as f:
             json.dump(rows, f, indent=1)
