@@ -67,6 +67,9 @@ pub struct ContactSolver {
     incidence: Incidence,
     soft_forces: Vec<Option<PairForce>>,
     soft_average: Vec<(f64, Vector)>,
+    soft_stage: Vec<Load>,
+    soft_step: Vec<Load>,
+    hard_records_from: usize,
     built_at: Vec<(Vector, Rotation)>,
     skin: f64,
     soft_possible: bool,
@@ -153,6 +156,9 @@ impl ContactSolver {
             incidence: Incidence::default(),
             soft_forces: Vec::new(),
             soft_average: Vec::new(),
+            soft_stage: Vec::new(),
+            soft_step: Vec::new(),
+            hard_records_from: 0,
             built_at: Vec::new(),
             skin: if smallest_soft.is_finite() { settings.skin * smallest_soft } else { 0.0 },
             soft_possible,
@@ -324,8 +330,24 @@ impl ContactSolver {
             self.soft_average.clear();
             self.soft_average.resize(self.soft_pairs.len(), (0.0, Vector::zeros()));
         }
-        soft_loads(&mut self.soft_pairs, &self.incidence, bodies, stage, dt, weight, &mut self.soft_forces, loads);
+        if stage == 0 {
+            self.soft_step.clear();
+            self.soft_step.resize(bodies.len(), Load::default());
+        }
+        self.soft_stage.clear();
+        self.soft_stage.resize(bodies.len(), Load::default());
+        soft_loads(&mut self.soft_pairs, &self.incidence, bodies, stage, dt, weight, &mut self.soft_forces, &mut self.soft_stage);
         let w = STAGE_WEIGHTS[stage.min(2)];
+        // The step's contact load is the Runge–Kutta weighted sum of the stage loads: exactly
+        // the momentum the contacts gave over the step, divided by Δt.
+        loads.par_iter_mut().zip(self.soft_step.par_iter_mut()).zip(self.soft_stage.par_iter()).with_min_len(256).for_each(
+            |((load, step), stage_load)| {
+                load.force += stage_load.force;
+                load.torque += stage_load.torque;
+                step.force += stage_load.force * w;
+                step.torque += stage_load.torque * w;
+            },
+        );
         self.soft_average.par_iter_mut().zip(self.soft_forces.par_iter()).with_min_len(1024).for_each(|(avg, f)| {
             if let Some(f) = f {
                 avg.0 += w * f.normal_force;
@@ -333,10 +355,12 @@ impl ContactSolver {
             }
         });
         if stage == 2 {
-            self.records.clear();
-            for (p, (f, avg)) in self.soft_pairs.iter().zip(self.soft_forces.iter().zip(&self.soft_average)) {
-                if let Some(f) = f {
-                    self.records.push(ContactRecord {
+            self.records = self
+                .soft_pairs
+                .par_iter()
+                .zip(self.soft_forces.par_iter().zip(self.soft_average.par_iter()))
+                .filter_map(|(p, (f, avg))| {
+                    f.as_ref().map(|f| ContactRecord {
                         a: p.a,
                         b: p.b,
                         point: f.point,
@@ -344,9 +368,9 @@ impl ContactSolver {
                         normal_force: avg.0,
                         tangential_force: avg.1,
                         overlap: f.overlap,
-                    });
-                }
-            }
+                    })
+                })
+                .collect();
         }
     }
 
@@ -356,12 +380,17 @@ impl ContactSolver {
         if !self.soft_possible {
             self.records.clear();
         }
+        self.hard_records_from = self.records.len();
         if self.hard_possible {
             self.hard_impulses(bodies, dt, gravity);
         }
         self.contact_loads.clear();
-        self.contact_loads.resize(bodies.len(), Load::default());
-        for r in &self.records {
+        if self.soft_possible && self.soft_step.len() == bodies.len() {
+            self.contact_loads.extend_from_slice(&self.soft_step);
+        } else {
+            self.contact_loads.resize(bodies.len(), Load::default());
+        }
+        for r in &self.records[self.hard_records_from.min(self.records.len())..] {
             let force = r.normal * r.normal_force + r.tangential_force;
             let (a, b) = (r.a as usize, r.b as usize);
             let ta: AngularVector = super::math::moment(&(r.point - bodies[a].state.com), &(-force));
