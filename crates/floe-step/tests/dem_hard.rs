@@ -301,3 +301,55 @@ fn every_2d_shape_rests_on_every_wall_kind() {
         }
     }
 }
+
+/// Dynamic non-spherical pairs (hard): a box, a cylinder and a capsule, each stacked on a box
+/// on the floor, settle; the floor carries both weights and the lower box carries the upper
+/// body's (mean over 2–3 s, within 0.1%). Known defect (as for capsules on walls): the
+/// translation-only position correction makes an upper body rock slowly (~5e-3 m/s measured
+/// for the box); the bound below is 1e-2 m/s until a correction that also turns the body.
+#[test]
+fn bodies_stacked_on_a_box_rest_and_pass_their_weight_down() {
+    let g = 9.81;
+    let tops = [
+        Shape::Cuboid { half_extents: Vector::new(0.06, 0.04, 0.03) },
+        Shape::Cylinder { half_height: 0.03, radius: 0.04 },
+        Shape::Capsule { half_height: 0.04, radius: 0.02 },
+    ];
+    for top in tops {
+        let bottom = Arc::new(BodyShape::new(Shape::Cuboid { half_extents: Vector::new(0.1, 0.1, 0.05) }).unwrap());
+        let lower = RigidBody::new(
+            bottom,
+            Vector::new(0.0, 0.0, 0.06),
+            Rotation::identity(),
+            Some(900.0),
+            None,
+            Motion::Dynamic,
+        )
+        .unwrap();
+        let tilt = Rotation::from_scaled_axis(Vector::new(0.1, 0.15, 0.0));
+        let top_shape = Arc::new(BodyShape::new(top.clone()).unwrap());
+        let upper =
+            RigidBody::new(top_shape, Vector::new(0.01, -0.02, 0.2), tilt, Some(500.0), None, Motion::Dynamic).unwrap();
+        let (w_lower, w_upper) = (lower.mass() * g, upper.mass() * g);
+        let mut set = BodySet::new(Vector::new(0.0, 0.0, -g));
+        set.push(lower);
+        set.push(upper);
+        set.push(floor());
+        let mut sim = DemSimulation::new(set, materials(0.3, 0.5), ContactSettings::default(), None, 1).unwrap();
+        sim.advance_to(2.0).unwrap();
+        let (i0, t0) = (sim.contact_impulses().to_vec(), sim.time());
+        sim.advance_to(3.0).unwrap();
+        let mean = |i: usize| (sim.contact_impulses()[i] - i0[i]) / (sim.time() - t0);
+        let (floor_force, upper_force) = (mean(2), mean(1));
+        let speed = sim.bodies.bodies[1].state.velocity.norm().max(sim.bodies.bodies[0].state.velocity.norm());
+        let name = shape_name(&top);
+        println!(
+            "{name} on a box: floor / both weights {:.6}, contact force on it / its weight {:.6}, speed {speed:.1e}",
+            -floor_force.z / (w_lower + w_upper),
+            upper_force.z / w_upper
+        );
+        assert!((-floor_force.z / (w_lower + w_upper) - 1.0).abs() < 1e-3, "{name}: floor {floor_force:?}");
+        assert!((upper_force.z / w_upper - 1.0).abs() < 1e-3, "{name}: upper {upper_force:?}");
+        assert!(speed < 1e-2, "{name}: still moving at {speed}");
+    }
+}
