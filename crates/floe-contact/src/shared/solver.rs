@@ -10,7 +10,7 @@ use super::body::{BodySet, RigidBody};
 use super::broad_phase::{Aabb, BroadPhase};
 use super::geometry::{manifold_contacts, ManifoldScratch};
 use super::hard::{resolve_impulses, HardSettings, ImpulsePoint, SolveReport};
-use super::math::{angular_zero, AngularVector, Rotation, Vector, DIM};
+use super::math::{AngularVector, Rotation, Vector, DIM};
 use super::soft::{soft_loads, Incidence, PairForce, SoftPair};
 use crate::material::{contact_time, ContactModel, MaterialTable, SpringDashpot};
 use rayon::prelude::*;
@@ -512,10 +512,5 @@ impl ContactSolver {
     /// Whether soft contacts can occur in this scene.
     pub fn has_soft(&self) -> bool {
         self.soft_possible
-    }
-
-    /// Zero angular vector (for callers building loads).
-    pub fn zero_torque() -> AngularVector {
-        angular_zero()
     }
 }
