@@ -50,6 +50,7 @@ import numpy as np
 
 from floe import _core
 from floe._checks import choice, count, point, positive, real, rows
+from floe.simulation import run_with_outputs
 
 MODELS = {"hard", "soft"}
 MOTIONS = {"dynamic", "fixed", "kinematic", "trajectory"}
@@ -589,24 +590,7 @@ class BodySimulation:
         (without, calls it once at the end). The GIL is released while stepping; Ctrl-C raises
         KeyboardInterrupt and a failed step raises :class:`floe.SimulationError`, both leaving the
         last good state readable."""
-        until = real("until", until)
-        if until < self.time:
-            raise ValueError(f"until = {until} lies before the current time {self.time}")
-        if output_interval is None:
-            self._core.advance(until)
-            if callback is not None:
-                callback(self)
-            return
-        interval = positive("output_interval", output_interval)
-        k = math.floor(self.time / interval + 1e-9) + 1
-        while True:
-            target = min(k * interval, until)
-            self._core.advance(target)
-            if callback is not None:
-                callback(self)
-            if target >= until:
-                return
-            k += 1
+        run_with_outputs(self, until, output_interval, callback)
 
     def advance(self, t: float) -> None:
         """Advances to time ``t`` [s] (no callback)."""

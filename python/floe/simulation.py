@@ -9,6 +9,30 @@ import numpy as np
 from floe._checks import count, point, positive, real
 
 
+def run_with_outputs(sim, until: float, output_interval: float | None, callback) -> None:
+    """Advances ``sim`` (anything with ``time`` and ``_core.advance``) to ``until``, stopping at
+    every multiple of ``output_interval`` to call ``callback(sim)`` (without an interval, once at
+    the end)."""
+    until = real("until", until)
+    if until < sim.time:
+        raise ValueError(f"until = {until} lies before the current time {sim.time}")
+    if output_interval is None:
+        sim._core.advance(until)
+        if callback is not None:
+            callback(sim)
+        return
+    interval = positive("output_interval", output_interval)
+    k = math.floor(sim.time / interval + 1e-9) + 1
+    while True:
+        target = min(k * interval, until)
+        sim._core.advance(target)
+        if callback is not None:
+            callback(sim)
+        if target >= until:
+            return
+        k += 1
+
+
 class Simulation:
     """Wraps the compiled simulation. Arrays are copies of the current (last good) state, in the
     solver's internal order; ``ids`` gives each particle's creation number."""
@@ -22,24 +46,7 @@ class Simulation:
         it and calls ``callback(simulation)``. The GIL is released while stepping; Ctrl-C raises
         KeyboardInterrupt and a failed step raises :class:`floe.SimulationError`, both leaving
         the last good state readable."""
-        until = real("until", until)
-        if until < self.time:
-            raise ValueError(f"until = {until} lies before the current time {self.time}")
-        if output_interval is None:
-            self._core.advance(until)
-            if callback is not None:
-                callback(self)
-            return
-        interval = positive("output_interval", output_interval)
-        k = math.floor(self.time / interval + 1e-9) + 1
-        while True:
-            target = min(k * interval, until)
-            self._core.advance(target)
-            if callback is not None:
-                callback(self)
-            if target >= until:
-                return
-            k += 1
+        run_with_outputs(self, until, output_interval, callback)
 
     def relax(self, duration: float = 0.5, tau: float = 0.02) -> None:
         """Relaxed start (METHOD-NOTES §11): runs ``duration`` seconds with velocities damped as

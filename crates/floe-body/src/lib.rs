@@ -18,6 +18,8 @@ macro_rules! dimension_modules {
         pub mod bodies;
         #[path = "../shared/body.rs"]
         pub mod body;
+        #[path = "../shared/checks.rs"]
+        pub mod checks;
         #[path = "../shared/mass.rs"]
         pub mod mass;
         #[path = "../shared/motion.rs"]

@@ -145,23 +145,7 @@ pub fn rotation_log(r: &Rotation) -> AngularVector {
     r.scaled_axis()
 }
 
-/// Finiteness of every component of a scalar, vector or angular vector.
-pub trait FiniteAll {
-    /// Whether every component is finite.
-    fn is_finite_all(&self) -> bool;
-}
-
-impl FiniteAll for f64 {
-    fn is_finite_all(&self) -> bool {
-        self.is_finite()
-    }
-}
-
-impl FiniteAll for Vector {
-    fn is_finite_all(&self) -> bool {
-        self.iter().all(|c| c.is_finite())
-    }
-}
+pub use crate::FiniteAll;
 
 /// An angular vector from a slice of exactly [`ANGULAR_DIM`] numbers.
 #[inline]

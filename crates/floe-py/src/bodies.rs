@@ -328,16 +328,6 @@ macro_rules! body_bindings {
                 let origin = h::vector(&s.position);
                 let rotation = h::rotation(&s.rotation)?;
                 let shape = Arc::new(guarded("building the shape", || BodyShape::new(h::shape(s)?))?);
-                if let Some(u) = shape.unit_mass_properties() {
-                    // A flat hull comes through floe-body with zero volume and a NaN mass.
-                    if !(u.volume.is_finite()
-                        && u.volume > 0.0
-                        && u.mass.is_finite()
-                        && u.local_com.iter().all(|c| c.is_finite()))
-                    {
-                        return Err(format!("the shape has no volume (volume {}): are its points flat?", u.volume));
-                    }
-                }
                 let local_com = shape.unit_mass_properties().map_or(Vector::zeros(), |u| u.local_com);
                 let motion = motion(s, origin, rotation, local_com)?;
                 let dynamic = motion == Motion::Dynamic;

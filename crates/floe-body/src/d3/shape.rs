@@ -4,6 +4,7 @@
 //! local `z` (vertical for an unrotated body: a pier, a floe lying flat); parry puts them
 //! along `y`, so their parry shape sits in a frame turned +90° about `x`.
 
+use super::checks::{finite_points, positive};
 use super::dilated_disc::DilatedDisc;
 use super::glue::{from_parry, pose, to_parry};
 use super::mass::MassProperties;
@@ -78,21 +79,6 @@ pub struct BodyShape {
 impl std::fmt::Debug for BodyShape {
     fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
         f.debug_struct("BodyShape").field("shape", &self.shape).finish()
-    }
-}
-
-fn positive(name: &str, value: f64) -> Result<f64, String> {
-    if value.is_finite() && value > 0.0 {
-        Ok(value)
-    } else {
-        Err(format!("{name} must be positive and finite, got {value}"))
-    }
-}
-
-fn finite_points(name: &str, points: &[Vector]) -> Result<(), String> {
-    match points.iter().position(|p| !p.iter().all(|c| c.is_finite())) {
-        Some(i) => Err(format!("{name}[{i}] is not finite: {:?}", points[i].as_slice())),
-        None => Ok(()),
     }
 }
 

@@ -65,31 +65,6 @@ fn ball_plane(x: &Vector, r: f64, p: &Vector, n: &Vector, prediction: f64) -> Op
     (distance <= prediction).then(|| ContactPoint { point: x - n * (r + 0.5 * distance), normal: -n, distance })
 }
 
-/// End points and radius of a capsule body's core segment, in the world frame.
-fn capsule_segment(body: &RigidBody) -> Option<(Vector, Vector, f64)> {
-    match *body.shape.shape() {
-        super::body::Shape::Capsule { half_height, radius } => {
-            let mut axis = Vector::zeros();
-            axis[super::math::DIM - 1] = half_height;
-            let axis = body.state.rotation * axis;
-            let c = body.origin();
-            Some((c - axis, c + axis, radius))
-        }
-        _ => None,
-    }
-}
-
-/// Contacts of a capsule with a half-space: one per end of its segment within reach (parry's
-/// manifold gives a single point here, which lets a capsule lying on a plane rock for ever).
-fn capsule_plane(
-    (e0, e1, r): (Vector, Vector, f64),
-    p: &Vector,
-    n: &Vector,
-    prediction: f64,
-) -> impl Iterator<Item = ContactPoint> {
-    [ball_plane(&e0, r, p, n, prediction), ball_plane(&e1, r, p, n, prediction)].into_iter().flatten()
-}
-
 /// The same contact seen from the other body.
 fn flipped(c: ContactPoint) -> ContactPoint {
     ContactPoint { normal: -c.normal, ..c }
@@ -149,14 +124,6 @@ pub fn manifold_contacts(
         || (is_half_space(a) && b.shape.ball_radius().is_some());
     if let Some(found) = super::round_pairs::round_pair_contact(a, b, prediction) {
         out.extend(found);
-        return;
-    }
-    if let (Some(capsule), Some((p, n))) = (capsule_segment(a), half_space_plane(b)) {
-        out.extend(capsule_plane(capsule, &p, &n, prediction));
-        return;
-    }
-    if let (Some((p, n)), Some(capsule)) = (half_space_plane(a), capsule_segment(b)) {
-        out.extend(capsule_plane(capsule, &p, &n, prediction).map(flipped));
         return;
     }
     if ball_and_plane {

@@ -268,9 +268,14 @@ impl ContactSolver {
         }
         let half = 0.5 * self.skin;
         bodies.iter().zip(&self.built_at).any(|(b, (x, r))| {
+            let moved = (b.state.com - x).norm();
+            if b.shape.ball_radius().is_some() {
+                // A ball's bounds do not turn with it.
+                return moved > half;
+            }
             let turn = rotation_log(&(b.state.rotation * r.inverse()));
             let turned: f64 = super::math::angular_dot(&turn, &turn).sqrt();
-            (b.state.com - x).norm() + turned * bounding_radius(b) > half
+            moved + turned * bounding_radius(b) > half
         })
     }
 

@@ -15,6 +15,19 @@ impl Jitter {
     }
 }
 
+/// `value` along the vertical (last) axis.
+fn vertical(value: f64) -> Vector {
+    let mut v = Vector::zeros();
+    v[DIM - 1] = value;
+    v
+}
+
+/// Adds a fixed floor: the half-space below height 0.
+fn push_floor(set: &mut BodySet) -> Result<usize, String> {
+    let floor = Arc::new(BodyShape::new(Shape::HalfSpace { normal: vertical(1.0) })?);
+    Ok(set.push(RigidBody::new(floor, Vector::zeros(), Rotation::identity(), None, None, Motion::Fixed)?))
+}
+
 /// A column of `counts` grains on a square (cubic) lattice of `pitch`, centred on `x = 0`
 /// (and `y = 0`), resting on a floor at height 0, each grain moved by up to `jitter · pitch`
 /// so that the column collapses the same way every run. Grains are balls of `radius` and
@@ -27,9 +40,7 @@ pub fn granular_column(
     material: Material,
     jitter: f64,
 ) -> Result<(BodySet, MaterialTable), String> {
-    let mut gravity = Vector::zeros();
-    gravity[DIM - 1] = -9.81;
-    let mut set = BodySet::new(gravity);
+    let mut set = BodySet::new(vertical(-9.81));
     let ball = Arc::new(BodyShape::new(Shape::Ball { radius })?);
     let mut random = Jitter(12345);
     let total: usize = counts.iter().product();
@@ -49,10 +60,7 @@ pub fn granular_column(
         }
         set.push(RigidBody::new(ball.clone(), at, Rotation::identity(), Some(density), None, Motion::Dynamic)?);
     }
-    let mut up = Vector::zeros();
-    up[DIM - 1] = 1.0;
-    let floor = Arc::new(BodyShape::new(Shape::HalfSpace { normal: up })?);
-    set.push(RigidBody::new(floor, Vector::zeros(), Rotation::identity(), None, None, Motion::Fixed)?);
+    push_floor(&mut set)?;
     let mut materials = MaterialTable::default();
     materials.add(material)?;
     Ok((set, materials))
@@ -73,9 +81,7 @@ pub fn grain_material(friction_angle_degrees: f64) -> Material {
 /// `counts` boxes (rectangles) of `half_extents`, on a lattice of `pitch` above a floor, each
 /// turned a little, with hard contacts of restitution 0.5 (the hard-contact benchmark).
 pub fn box_pile(counts: [usize; DIM], half_extents: Vector, pitch: f64) -> Result<(BodySet, MaterialTable), String> {
-    let mut gravity = Vector::zeros();
-    gravity[DIM - 1] = -9.81;
-    let mut set = BodySet::new(gravity);
+    let mut set = BodySet::new(vertical(-9.81));
     let shape = Arc::new(BodyShape::new(Shape::Cuboid { half_extents })?);
     let mut random = Jitter(777);
     let total: usize = counts.iter().product();
@@ -92,10 +98,7 @@ pub fn box_pile(counts: [usize; DIM], half_extents: Vector, pitch: f64) -> Resul
         let rotation = integrate_rotation(&Rotation::identity(), &angular_from_slice(&turn), 1.0);
         set.push(RigidBody::new(shape.clone(), at, rotation, Some(500.0), None, Motion::Dynamic)?);
     }
-    let mut up = Vector::zeros();
-    up[DIM - 1] = 1.0;
-    let floor = Arc::new(BodyShape::new(Shape::HalfSpace { normal: up })?);
-    set.push(RigidBody::new(floor, Vector::zeros(), Rotation::identity(), None, None, Motion::Fixed)?);
+    push_floor(&mut set)?;
     let mut materials = MaterialTable::default();
     materials.add(Material { restitution: 0.5, friction: 0.3, stiffness: 1e5, model: ContactModel::Hard, ..Material::default() })?;
     Ok((set, materials))
