@@ -2,7 +2,10 @@
 
 Acceptance (issue: rigid bodies and contacts): once at rest the floor carries the bulk weight of
 the grains within 1% and the horizontal floor force is under 1% of it; the run-out grows as the
-friction angle falls; in 3D the largest overlap stays under 1% of a grain's diameter throughout.
+friction angle falls; in 3D the largest overlap stays under 1% of a grain's diameter (a disc's
+thickness) throughout: with the thesis's k_n that is physically out of reach, so those checks use
+the k_n the impact rule gives (``granular.stiffness_for_overlap``) and the thesis runs check the
+energy bound.
 "At rest" is judged on the floor force averaged over the last second of a 6 s run (3 s in 3D):
 without rolling resistance a pile never stops completely (METHOD-NOTES §10).
 """
@@ -56,6 +59,39 @@ def test_3d_collapse_carries_its_weight_and_overlaps_stay_within_the_impact_boun
     assert abs(r.floor_force[0]) < 0.01 * r.weight and abs(r.floor_force[1]) < 0.01 * r.weight
     bound = math.sqrt(2 * 9.81 * 0.6) * math.sqrt(0.0335 / 1e5) / 0.04
     assert r.peak_overlap < bound
+
+
+def test_3d_collapse_overlap_stays_under_1_percent_with_k_n_from_the_impact_rule():
+    """The issue's 1% bound, met with k_n chosen by the usual DEM rule for the worst impact of this
+    column (free fall over h0): k_n = m v² / δ² = 2.5e6 N/m for δ = 1% of d (table 6.5's
+    geometry, masses and ε; only k_n differs, Δt 5× smaller). At k_n = 1e5 the peak overlap is
+    reached in the compaction of the loose lattice before 0.3 s and not exceeded afterwards
+    (measured to 1.5 s), so 0.6 s covers it. Measured: 0.59% of d."""
+    k_n = granular.stiffness_for_overlap(0.0335, math.sqrt(2 * 9.81 * 0.6), 0.01 * 0.04)
+    assert k_n == pytest.approx(2.46e6, rel=0.01)
+    sim = granular.collapse_3d(40.0, stiffness=k_n).build()
+    sim.advance(0.6)
+    print(f"3D, k_n {k_n:.3g} N/m: peak overlap {100 * sim.peak_overlap:.3f}% of d, Δt {sim.time_step:.3g} s")
+    assert sim.peak_overlap < 0.01
+
+
+def test_stiffness_rule_rejects_bad_values():
+    assert granular.stiffness_for_overlap(2.0, 3.0, 0.1) == pytest.approx(1800.0)
+    for bad in ({"mass": -1.0}, {"impact_speed": 0.0}, {"overlap": math.nan}):
+        args = {"mass": 1.0, "impact_speed": 1.0, "overlap": 1e-3, **bad}
+        with pytest.raises(ValueError, match=next(iter(bad))):
+            granular.stiffness_for_overlap(**args)
+
+
+def test_dilated_disc_pile_overlap_stays_under_1_percent_with_k_n_from_the_impact_rule():
+    """As for the spheres: k_n = m v² / δ² with v = √(2 g · 1 m) (a disc falling the whole column)
+    and δ = 1% of the 0.05 m thickness gives 1.6e8 N/m (Δt 40× smaller than at 1e5). At 1e5 the
+    peak overlap is reached before 0.4 s (measured to 2 s). Measured: 0.37% of the thickness."""
+    k_n = granular.stiffness_for_overlap(2.06, math.sqrt(2 * 9.81 * 1.0), 0.01 * 0.05)
+    sim = granular.disc_pile(stiffness=k_n).build()
+    sim.advance(0.6)
+    print(f"disc pile, k_n {k_n:.3g} N/m: peak overlap {100 * sim.peak_overlap:.3f}% of the thickness")
+    assert sim.peak_overlap < 0.01
 
 
 def test_dilated_disc_pile_carries_its_weight():

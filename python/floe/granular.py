@@ -38,6 +38,17 @@ def _lattice(counts, pitch, radius, jitter, seed):
     return grid + jitter * pitch * wiggle
 
 
+def stiffness_for_overlap(mass: float, impact_speed: float, overlap: float) -> float:
+    """Normal stiffness k_n [N/m] that keeps the overlap of a grain of (effective) ``mass`` hitting
+    at ``impact_speed`` under ``overlap``: an undamped linear spring stops it within
+    δ = v √(m/k_n) (energy: ½ m v² = ½ k_n δ²), so k_n = m v² / δ²; the dashpot only shortens it.
+    The usual DEM rule for choosing k_n; Δt ∝ 1/√k_n follows (4.45)."""
+    for name, value in (("mass", mass), ("impact_speed", impact_speed), ("overlap", overlap)):
+        if not (math.isfinite(value) and value > 0.0):
+            raise ValueError(f"{name} must be finite and > 0, got {value!r}")
+    return mass * impact_speed**2 / overlap**2
+
+
 def column_scene(dim: int, counts, radius: float, pitch: float, density: float, friction_angle: float,
                  restitution: float = 0.8, stiffness: float = 1e5, jitter: float = 0.05,
                  threads: int = 0, seed: int = 1) -> BodyScene:
@@ -60,10 +71,11 @@ def collapse_2d(friction_angle: float, threads: int = 0) -> BodyScene:
     return column_scene(2, (32, 32), 0.03, 2.5 / 32, 1000.0, friction_angle, threads=threads)
 
 
-def collapse_3d(friction_angle: float = 40.0, threads: int = 0) -> BodyScene:
+def collapse_3d(friction_angle: float = 40.0, threads: int = 0, stiffness: float = 1e5) -> BodyScene:
     """Table 6.5: 1000 spheres, R = 0.02 m, 0.0335 kg each (ρ = 1000 kg/m³), k_n = 1e5 N/m, ε = 0.8,
-    in a cubic column 0.6 m wide and high (r0 = 0.3 m, h0 = 0.6 m; 10³ lattice of pitch 0.06 m)."""
-    return column_scene(3, (10, 10, 10), 0.02, 0.06, 1000.0, friction_angle, threads=threads)
+    in a cubic column 0.6 m wide and high (r0 = 0.3 m, h0 = 0.6 m; 10³ lattice of pitch 0.06 m).
+    ``stiffness`` overrides k_n (see :func:`stiffness_for_overlap`)."""
+    return column_scene(3, (10, 10, 10), 0.02, 0.06, 1000.0, friction_angle, stiffness=stiffness, threads=threads)
 
 
 @dataclass
@@ -135,15 +147,15 @@ def run_collapse(sim: BodySimulation, radius: float, duration: float = 6.0,
                           len(grains) * sim.steps / wall)
 
 
-def disc_pile(threads: int = 0, seed: int = 3) -> BodyScene:
+def disc_pile(threads: int = 0, seed: int = 3, stiffness: float = 1e5) -> BodyScene:
     """Table 6.6: 54 dilated circular discs (outer radius 0.125 m, thickness 0.05 m, so a core of
     radius 0.1 m dilated by 0.025 m; 2.06 kg each), k_n = 1e5 N/m, ε = 0.5, φ = 20°, as a
     staggered 3 × 3 × 6 array 1 m high in a 1 m × 1 m box with walls. Each disc lies flat, tilted
     by up to 0.3 rad at random, alternate layers shifted by 3 cm. Body 0 is the floor, 1–4 the
-    walls."""
+    walls. ``stiffness`` overrides k_n (see :func:`stiffness_for_overlap`)."""
     rng = np.random.default_rng(seed)
     scene = BodyScene(3, threads=threads)
-    scene.add_material(restitution=0.5, friction=math.tan(math.radians(20.0)), stiffness=1e5, model="soft")
+    scene.add_material(restitution=0.5, friction=math.tan(math.radians(20.0)), stiffness=stiffness, model="soft")
     scene.add_half_space([0, 0, 0], [0, 0, 1])
     for axis in range(2):
         for side in (-1.0, 1.0):
