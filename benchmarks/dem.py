@@ -66,14 +66,22 @@ def main() -> None:
     parser.add_argument("--settle", type=int, default=100)
     parser.add_argument("--threads", default="1,2")
     parser.add_argument("--json", default=None)
+    parser.add_argument("--cases", default="spheres,discs,boxes", help="comma-separated subset")
     args = parser.parse_args()
+    cases = {
+        "spheres": ("3d sphere pile 19683 (soft)", lambda t: sphere_pile(3, t), 1),
+        "discs": ("2d disc pile 19881 (soft)", lambda t: sphere_pile(2, t), 1),
+        "boxes": ("3d boxes 1000 (hard)", box_pile, 40),
+    }
+    chosen = args.cases.split(",")
+    unknown = [c for c in chosen if c not in cases]
+    if unknown:
+        parser.error(f"unknown cases {unknown}; choose from {sorted(cases)}")
     rows = []
     for threads in [int(t) for t in args.threads.split(",")]:
-        rows.append(measure("3d sphere pile 19683 (soft)", lambda t: sphere_pile(3, t), threads, args.settle,
-                            args.steps))
-        rows.append(measure("2d disc pile 19881 (soft)", lambda t: sphere_pile(2, t), threads, args.settle,
-                            args.steps))
-        rows.append(measure("3d boxes 1000 (hard)", box_pile, threads, 40 * args.settle, args.steps))
+        for key in chosen:
+            name, make, settle_factor = cases[key]
+            rows.append(measure(name, make, threads, settle_factor * args.settle, args.steps))
     if args.json:
         with open(args.json, "w") as f:
             json.dump(rows, f, indent=1)

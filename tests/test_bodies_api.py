@@ -157,6 +157,7 @@ def test_bad_materials_raise_value_error_naming_the_value(kwargs, name):
     (dict(dim=3, restitution_threshold=-1.0), "restitution_threshold"),
     (dict(dim=3, max_iterations=0), "max_iterations"),
     (dict(dim=3, correction_fraction=1.5), "correction_fraction"),
+    (dict(dim=3, correction_iterations=-2), "correction_iterations"),
     (dict(dim=3, skin=0.0), "skin"),
 ])
 def test_bad_scene_options_raise_value_error_naming_the_value(kwargs, name):

@@ -487,12 +487,17 @@ def _trajectory(value, dim: int, start_rotation: list[float]):
 # ------------------------------------------------------------------------------- scene
 
 
-SETTINGS_DOC = """restitution_threshold : approach speeds below this get no bounce [m/s] (default 0).
-    max_iterations : most impulse-solver sweeps per step (default 200).
-    tolerance : the sweeps stop when no impulse changes by more than this fraction (1e-9).
-    correction_fraction : fraction of an overlap (beyond ``slop``) removed per step (0.8).
+SETTINGS_DOC = """restitution_threshold : approach speeds below this get no bounce [m/s] (default 0; the
+        solver raises it to 2 |g| Δt, what a resting body gains in two steps).
+    max_iterations : most impulse-solver sweeps per step (default 50; warm-started from the
+        last step's impulses).
+    tolerance : the sweeps stop when no impulse changes by more than this fraction of the
+        largest (1e-6).
+    correction_fraction : fraction of an overlap (beyond ``slop``) removed per step by split
+        impulses, which shift and turn the bodies (0.8).
     slop : overlap left alone, fraction of the smaller body's size (1e-3).
     max_correction : largest position correction per step, fraction of that size (0.2).
+    correction_iterations : sweeps of the position correction per step (10).
     skin : soft pair-list skin, fraction of the smallest soft body's size (0.2).
     steps_per_contact : soft contacts take Δt ≤ t_c / this (50)."""
 
@@ -508,7 +513,8 @@ class BodyScene(BodyBuilder):
         fastest speed, or per √(g·size) at rest); soft contacts cap it at t_c / 50 in any case.
     threads : worker threads, 0 for one per core.
     restitution_threshold, max_iterations, tolerance, correction_fraction, slop, max_correction,
-    skin, steps_per_contact : contact-solver settings; None keeps the solver's default:
+    correction_iterations, skin, steps_per_contact : contact-solver settings; None keeps the
+    solver's default:
     """
 
     __doc__ += "\n    " + SETTINGS_DOC
@@ -517,6 +523,7 @@ class BodyScene(BodyBuilder):
                  restitution_threshold: float | None = None, max_iterations: int | None = None,
                  tolerance: float | None = None, correction_fraction: float | None = None,
                  slop: float | None = None, max_correction: float | None = None,
+                 correction_iterations: int | None = None,
                  skin: float | None = None, steps_per_contact: float | None = None):
         self.dim = _dim_of(dim)
         if gravity is None:
@@ -537,6 +544,7 @@ class BodyScene(BodyBuilder):
             correction_fraction=opt(real, "correction_fraction", correction_fraction, 0.0, 1.0),
             slop=opt(real, "slop", slop, 0.0),
             max_correction=opt(real, "max_correction", max_correction, 0.0),
+            correction_iterations=opt(count, "correction_iterations", correction_iterations),
             skin=opt(positive, "skin", skin),
             steps_per_contact=opt(real, "steps_per_contact", steps_per_contact, 1.0),
         )

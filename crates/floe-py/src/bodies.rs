@@ -41,6 +41,7 @@ pub struct SettingsSpec {
     correction_fraction: Option<f64>,
     slop: Option<f64>,
     max_correction: Option<f64>,
+    correction_iterations: Option<usize>,
     skin: Option<f64>,
     steps_per_contact: Option<f64>,
 }
@@ -387,6 +388,9 @@ macro_rules! body_bindings {
                 }
                 if let Some(v) = s.max_correction {
                     hs.max_correction = v;
+                }
+                if let Some(v) = s.correction_iterations {
+                    hs.correction_iterations = v;
                 }
                 if let Some(v) = s.skin {
                     c.skin = v;

@@ -266,10 +266,8 @@ fn every_shape_rests_on_every_wall_kind() {
 }
 
 /// The same in 2D: disc, rectangle, convex polygon and capsule on a half-plane, a rectangle and
-/// a polyline. Known defect: a capsule lying on a flat wall is kicked now and then by the
-/// position correction (a pure translation along the deeper end's normal lifts the other end,
-/// which falls back off-centre): bursts up to ~3e-3 m/s. A correction that turns the body as
-/// well (split impulses) would remove it.
+/// a polyline (measured speeds ≤ 3e-9 m/s; a capsule was kicked to ~3e-3 m/s by the earlier
+/// translation-only position correction, which split impulses replaced).
 #[test]
 fn every_2d_shape_rests_on_every_wall_kind() {
     use floe_step::d2::body::math::{Rotation as Rotation2, Vector as Vector2};
@@ -296,17 +294,18 @@ fn every_2d_shape_rests_on_every_wall_kind() {
             let wall =
                 RigidBody2::new(wall_shape, *wall_at, Rotation2::identity(), None, None, Motion2::Fixed).unwrap();
             let name = shape_name(shape);
-            let bound = if name == "Capsule" { 5e-3 } else { 1e-3 };
-            check_rest(&format!("2D {name} on {wall_name}"), settle_on_wall!(d2, body, wall), bound);
+            check_rest(&format!("2D {name} on {wall_name}"), settle_on_wall!(d2, body, wall), 1e-6);
         }
     }
 }
 
 /// Dynamic non-spherical pairs (hard): a box, a cylinder and a capsule, each stacked on a box
 /// on the floor, settle; the floor carries both weights and the lower box carries the upper
-/// body's (mean over 2–3 s, within 0.1%). Known defect (as for capsules on walls): the
-/// translation-only position correction makes an upper body rock slowly (~5e-3 m/s measured
-/// for the box); the bound below is 1e-2 m/s until a correction that also turns the body.
+/// body's (mean over 2–3 s, within 0.1%), and they come to rest (measured: 1e-8 m/s for the
+/// box and the cylinder). The capsule may roll about its axis on the flat face (neutral
+/// equilibrium, no rolling resistance: 4e-5 m/s measured), so its bound is 1e-3 m/s. Before
+/// every touching point took part in the impulse solve (not only those approaching), the
+/// upper box sat in a one-step cycle at 5e-3 m/s.
 #[test]
 fn bodies_stacked_on_a_box_rest_and_pass_their_weight_down() {
     let g = 9.81;
@@ -350,6 +349,7 @@ fn bodies_stacked_on_a_box_rest_and_pass_their_weight_down() {
         );
         assert!((-floor_force.z / (w_lower + w_upper) - 1.0).abs() < 1e-3, "{name}: floor {floor_force:?}");
         assert!((upper_force.z / w_upper - 1.0).abs() < 1e-3, "{name}: upper {upper_force:?}");
-        assert!(speed < 1e-2, "{name}: still moving at {speed}");
+        let bound = if name == "Capsule" { 1e-3 } else { 1e-6 };
+        assert!(speed < bound, "{name}: still moving at {speed}");
     }
 }

@@ -53,6 +53,37 @@ pub struct ContactRecord {
     pub overlap: f64,
 }
 
+/// Gives every point of `points` the impulses of the point of `previous` (last step's) of the
+/// same pair whose contact point lies within 5% of the smaller body's size and whose normal
+/// agrees within about 25°, as the warm start of the impulse solve. Points of one pair are
+/// adjacent in both lists.
+fn warm_start_from(points: &mut [ImpulsePoint], previous: &[ImpulsePoint]) {
+    if previous.is_empty() {
+        return;
+    }
+    let mut ranges: std::collections::HashMap<(u32, u32), std::ops::Range<usize>> =
+        std::collections::HashMap::with_capacity(previous.len());
+    for (k, p) in previous.iter().enumerate() {
+        ranges.entry((p.a, p.b)).and_modify(|r| r.end = k + 1).or_insert(k..k + 1);
+    }
+    for p in points.iter_mut() {
+        let Some(range) = ranges.get(&(p.a, p.b)) else { continue };
+        let reach2 = (0.05 * p.size).powi(2);
+        let mut best: Option<(f64, &ImpulsePoint)> = None;
+        for q in &previous[range.clone()] {
+            let d2 = (q.contact.point - p.contact.point).norm_squared();
+            let close = q.normal_impulse > 0.0 && d2 <= reach2 && q.contact.normal.dot(&p.contact.normal) > 0.9;
+            if close && best.is_none_or(|(b, _)| d2 < b) {
+                best = Some((d2, q));
+            }
+        }
+        if let Some((_, q)) = best {
+            p.normal_impulse = q.normal_impulse;
+            p.tangential_impulse = q.tangential_impulse;
+        }
+    }
+}
+
 /// Runge–Kutta weights of the three stage rates in the step's update (1/6, 1/6, 2/3).
 const STAGE_WEIGHTS: [f64; 3] = [1.0 / 6.0, 1.0 / 6.0, 2.0 / 3.0];
 
@@ -75,6 +106,8 @@ pub struct ContactSolver {
     soft_possible: bool,
     hard_possible: bool,
     hard_points: Vec<ImpulsePoint>,
+    /// The hard points of the step before, with their impulses (warm start).
+    previous_hard_points: Vec<ImpulsePoint>,
     records: Vec<ContactRecord>,
     contact_loads: Vec<Load>,
     last_solve: SolveReport,
@@ -164,6 +197,7 @@ impl ContactSolver {
             soft_possible,
             hard_possible: moving && (!all_soft || bodies.bodies.iter().any(|b| b.is_dynamic() && !is_soft_shape(b))),
             hard_points: Vec::new(),
+            previous_hard_points: Vec::new(),
             records: Vec::new(),
             contact_loads: vec![Load::default(); bodies.len()],
             last_solve: SolveReport::default(),
@@ -448,8 +482,10 @@ impl ContactSolver {
                 },
             )
             .collect();
+        std::mem::swap(&mut self.hard_points, &mut self.previous_hard_points);
         self.hard_points.clear();
         self.hard_points.extend(per_pair.into_iter().flatten());
+        warm_start_from(&mut self.hard_points, &self.previous_hard_points);
         let mut settings = self.settings.hard;
         settings.restitution_threshold = settings.restitution_threshold.max(settings.gravity_steps * gravity * dt);
         self.last_solve = resolve_impulses(bodies, &mut self.hard_points, dt, &settings);
