@@ -612,3 +612,23 @@ def test_rolling_friction_stops_a_rolling_ball():
         speeds[mu_r] = sim.velocities[1][0]
     assert speeds[0.0] == pytest.approx(0.5, rel=1e-3)
     assert speeds[0.05] == pytest.approx(0.5 - 5 / 7 * 0.05 * 9.81 * 0.5, rel=0.02)
+
+
+def test_surface_meshes_follow_the_pose_and_enclose_the_volume():
+    """Meshes for pictures: a turned, moved box's mesh encloses its volume (divergence theorem)
+    and its vertices sit at the box's corners in the world frame; 2D outlines are closed."""
+    s = floe.BodyScene(3, gravity=[0.0, 0.0, 0.0])
+    s.add_box([0.1, 0.2, 0.3], [1.0, 2.0, 3.0], density=1.0, rotation=[0.3, -0.2, 0.5])
+    sim = s.build()
+    v, f = sim.surface_mesh(0)
+    volume = np.einsum("ij,ij->i", v[f[:, 0]], np.cross(v[f[:, 1]], v[f[:, 2]])).sum() / 6.0
+    assert volume == pytest.approx(0.2 * 0.4 * 0.6, rel=1e-12)
+    assert np.allclose(v.mean(axis=0), [1.0, 2.0, 3.0])
+    s2 = floe.BodyScene(2)
+    s2.add_ball(0.1, [0.0, 1.0], density=1.0)
+    v2, f2 = s2.build().surface_mesh(0, resolution=32)
+    assert f2.shape == (32, 2) and np.allclose(np.linalg.norm(v2 - [0.0, 1.0], axis=1), 0.1)
+    with pytest.raises(ValueError, match="resolution"):
+        sim.surface_mesh(0, resolution=2)
+    with pytest.raises(ValueError, match="index"):
+        sim.surface_mesh(5)

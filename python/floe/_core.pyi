@@ -142,6 +142,9 @@ class _BodySimulation:
     contact_torques: npt.NDArray[np.float64]
     contact_impulses: npt.NDArray[np.float64]
     peak_overlap: float
+    def surface_mesh(
+        self, index: int, resolution: int, half_space_extent: float
+    ) -> tuple[npt.NDArray[np.float64], npt.NDArray[np.int64]]: ...
     def contacts(
         self,
     ) -> tuple[

@@ -660,6 +660,17 @@ class BodySimulation:
         idx = [indices] if isinstance(indices, numbers.Integral) else list(indices)
         return self.contact_forces[[self._index(i) for i in idx]].sum(axis=0)
 
+    def surface_mesh(self, i: int, resolution: int = 24, half_space_extent: float = 1.0):
+        """Surface of body ``i`` in its current pose, for pictures and VTK output: world-frame
+        ``vertices`` (n, dim) [m] and ``faces`` (m, dim) vertex indices (triangles in 3D,
+        segments of the closed outline in 2D), with ``resolution`` segments around curved parts
+        (parry's tessellations). A half-space is drawn as a square (a segment in 2D) of half-size
+        ``half_space_extent`` [m] around its origin."""
+        if count("resolution", resolution) < 3:
+            raise ValueError(f"resolution must be at least 3, got {resolution!r}")
+        extent = positive("half_space_extent", half_space_extent)
+        return self._core.surface_mesh(self._index(i), int(resolution), extent)
+
     def _index(self, i) -> int:
         n = self.n_bodies
         if isinstance(i, bool) or not isinstance(i, numbers.Integral) or not 0 <= i < n:

@@ -39,6 +39,7 @@ pub mod d2 {
     dimension_modules!();
     pub mod glue;
     pub mod shape;
+    pub mod surface_mesh;
 }
 
 /// Rigid bodies in three dimensions.
@@ -49,4 +50,5 @@ pub mod d3 {
     pub mod dilated_disc;
     pub mod glue;
     pub mod shape;
+    pub mod surface_mesh;
 }

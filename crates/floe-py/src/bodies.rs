@@ -592,6 +592,30 @@ macro_rules! body_bindings {
                     stepping(|| run_detached(py, |slice| sim.advance_for(t_end, slice)))
                 }
                 /// Takes exactly `n` steps without the GIL.
+                /// Surface mesh of body `index` in its current pose: world-frame vertices
+                /// (n, dim) and faces (m, dim) of vertex indices (triangles in 3D, segments of
+                /// the outline in 2D), `resolution` segments around curved parts; a half-space
+                /// is drawn as a square (segment) of half-size `half_space_extent` at its origin.
+                fn surface_mesh<'py>(
+                    &self,
+                    py: Python<'py>,
+                    index: usize,
+                    resolution: u32,
+                    half_space_extent: f64,
+                ) -> PyResult<(Bound<'py, PyArray2<f64>>, Bound<'py, PyArray2<i64>>)> {
+                    let body = self.inner.bodies.bodies.get(index).ok_or_else(|| {
+                        PyValueError::new_err(format!(
+                            "index must lie in [0, {}), got {index}",
+                            self.inner.bodies.bodies.len()
+                        ))
+                    })?;
+                    let (vertices, faces) = body.shape.surface_mesh(resolution, half_space_extent);
+                    let (origin, rotation) = (body.origin(), body.state.rotation);
+                    let world: Vec<Vector> = vertices.iter().map(|v| origin + rotation * v).collect();
+                    let faces: Vec<i64> = faces.iter().flat_map(|f| f.iter().map(|&i| i as i64)).collect();
+                    Ok((to_array2(py, flat(world.iter()), DIM)?, to_array2(py, faces, DIM)?))
+                }
+
                 fn step(&mut self, py: Python<'_>, n: u64) -> PyResult<()> {
                     let sim = &mut self.inner;
                     let mut left = n;

@@ -26,7 +26,11 @@ pub fn values(name: &str, array: &PyReadonlyArray1<'_, f64>, len: Option<usize>)
 }
 
 /// An `(n, dim)` numpy array from `n` items of `dim` numbers each.
-pub fn to_array2<'py>(py: Python<'py>, flat: Vec<f64>, dim: usize) -> PyResult<Bound<'py, PyArray2<f64>>> {
+pub fn to_array2<'py, T: numpy::Element>(
+    py: Python<'py>,
+    flat: Vec<T>,
+    dim: usize,
+) -> PyResult<Bound<'py, PyArray2<T>>> {
     let n = flat.len() / dim.max(1);
     PyArray1::from_vec(py, flat).reshape([n, dim])
 }
