@@ -386,6 +386,73 @@ macro_rules! dimension_bindings {
                     py.detach(|| sim.relax(duration, tau)).map_err(|e| crate::SimulationError::new_err(e.to_string()))
                 }
                 /// Pressure on every element (3.73) for the current state.
+                /// The full evolving state (see `floe_step::Checkpoint`) as a dict of arrays.
+                fn checkpoint<'py>(&self, py: Python<'py>) -> PyResult<Bound<'py, pyo3::types::PyDict>> {
+                    let c = self.inner.checkpoint();
+                    let d = pyo3::types::PyDict::new(py);
+                    d.set_item("format", crate::checkpoint::FORMAT)?;
+                    d.set_item("kind", "fluid")?;
+                    d.set_item("dim", DIM)?;
+                    let p = &c.particles;
+                    d.set_item("position", to_array2(py, flat(&p.position), DIM)?)?;
+                    d.set_item("volume", PyArray1::from_slice(py, &p.volume))?;
+                    d.set_item("mass", PyArray1::from_slice(py, &p.mass))?;
+                    d.set_item("momentum", to_array2(py, flat(&p.momentum), DIM)?)?;
+                    let transport: Vec<u8> = p.transport.iter().map(|t| (*t == Transport::Eulerian) as u8).collect();
+                    d.set_item("transport", PyArray1::from_vec(py, transport))?;
+                    d.set_item("id", PyArray1::from_slice(py, &p.id))?;
+                    d.set_item("list_origin", to_array2(py, flat(&c.list_origin), DIM)?)?;
+                    d.set_item("element_position", to_array2(py, flat(&c.element_position), DIM)?)?;
+                    d.set_item("element_normal", to_array2(py, flat(&c.element_normal), DIM)?)?;
+                    d.set_item("element_velocity", to_array2(py, flat(&c.element_velocity), DIM)?)?;
+                    d.set_item("time", c.time)?;
+                    d.set_item("step", c.step)?;
+                    d.set_item("last_dt", c.last_dt)?;
+                    d.set_item("rebuilds", c.rebuilds)?;
+                    d.set_item("rhs_evaluations", c.rhs_evaluations)?;
+                    d.set_item("pair_evaluations", c.pair_evaluations)?;
+                    Ok(d)
+                }
+
+                /// Continues from a dict made by `checkpoint` of a simulation of the same scene.
+                fn restore(&mut self, state: &Bound<'_, pyo3::types::PyDict>) -> PyResult<()> {
+                    use crate::checkpoint::{array_of, check_header, rows_of, scalar};
+                    check_header(state, "fluid", DIM)?;
+                    let vectors = |key: &str| -> PyResult<Vec<Vector>> {
+                        Ok(rows_of(state, key, DIM)?.iter().map(|r| vector_from_slice(r)).collect())
+                    };
+                    let transport = array_of::<u8>(state, "transport")?
+                        .into_iter()
+                        .map(|t| match t {
+                            0 => Ok(Transport::Lagrangian),
+                            1 => Ok(Transport::Eulerian),
+                            t => Err(PyValueError::new_err(format!("checkpoint transport code {t} is not 0 or 1"))),
+                        })
+                        .collect::<PyResult<Vec<_>>>()?;
+                    let particles = floe_sph::$d::particles::Particles {
+                        position: vectors("position")?,
+                        volume: array_of::<f64>(state, "volume")?,
+                        mass: array_of::<f64>(state, "mass")?,
+                        momentum: vectors("momentum")?,
+                        transport,
+                        id: array_of::<u32>(state, "id")?,
+                    };
+                    let c = floe_step::$d::Checkpoint {
+                        particles,
+                        list_origin: vectors("list_origin")?,
+                        element_position: vectors("element_position")?,
+                        element_normal: vectors("element_normal")?,
+                        element_velocity: vectors("element_velocity")?,
+                        time: scalar(state, "time")?,
+                        step: scalar(state, "step")?,
+                        last_dt: scalar(state, "last_dt")?,
+                        rebuilds: scalar(state, "rebuilds")?,
+                        rhs_evaluations: scalar(state, "rhs_evaluations")?,
+                        pair_evaluations: scalar(state, "pair_evaluations")?,
+                    };
+                    self.inner.restore(c).map_err(PyValueError::new_err)
+                }
+
                 fn element_pressures<'py>(&mut self, py: Python<'py>) -> Bound<'py, PyArray1<f64>> {
                     let sim = &mut self.inner;
                     let p = py.detach(|| sim.element_pressures());

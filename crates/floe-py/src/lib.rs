@@ -3,6 +3,7 @@
 //! `floe-sph`, `floe-body`, `floe-contact` and `floe-step`, the argument checking in the Python package.
 
 mod bodies;
+mod checkpoint;
 mod convert;
 mod dimension;
 mod run;

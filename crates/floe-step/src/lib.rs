@@ -14,6 +14,8 @@ pub use error::{FailureKind, StepError};
 
 macro_rules! dimension_modules {
     () => {
+        #[path = "../shared/checkpoint.rs"]
+        pub mod checkpoint;
         #[path = "../shared/dem.rs"]
         pub mod dem;
         #[path = "../shared/dem_presets.rs"]
@@ -24,6 +26,7 @@ macro_rules! dimension_modules {
         pub mod scene;
         #[path = "../shared/simulation.rs"]
         pub mod simulation;
+        pub use checkpoint::Checkpoint;
         pub use dem::DemSimulation;
         pub use scene::SceneBuilder;
         pub use simulation::Simulation;

@@ -129,14 +129,22 @@ impl Simulation {
 
     /// Reorders the particles along the cell grid and rebuilds both neighbour lists.
     fn rebuild_lists(&mut self, reorder: bool) {
-        let radius = self.list_radius();
-        let mut grid = CellGrid::build(&self.particles.position, radius);
         if reorder {
+            let grid = CellGrid::build(&self.particles.position, self.list_radius());
             let order = grid.cell_order().to_vec();
             self.particles.permute(&order);
-            grid = CellGrid::build(&self.particles.position, radius);
         }
-        let x = &self.particles.position;
+        let mut origin = std::mem::take(&mut self.list_origin);
+        origin.clone_from(&self.particles.position);
+        self.build_lists_at(origin);
+    }
+
+    /// Builds both neighbour lists for particles at the positions `origin` (the current ones,
+    /// or a checkpoint's), which become the lists' reference.
+    pub(crate) fn build_lists_at(&mut self, origin: Vec<Vector>) {
+        let radius = self.list_radius();
+        let x = &origin;
+        let grid = CellGrid::build(x, radius);
         self.pairs = NeighbourList::build(x, x, &grid, radius, true);
         self.numbering = PairNumbering::new(&self.pairs);
         self.wall_pairs = if self.elements.is_empty() {
@@ -145,7 +153,17 @@ impl Simulation {
             let egrid = CellGrid::build(&self.elements.position, radius);
             NeighbourList::build(x, &self.elements.position, &egrid, radius, false)
         };
-        self.list_origin.clone_from(x);
+        self.list_origin = origin;
+    }
+
+    /// Drops the neighbour lists' reference, so that the next step builds them anew.
+    pub(crate) fn forget_lists(&mut self) {
+        self.list_origin.clear();
+    }
+
+    /// The positions the neighbour lists were built at.
+    pub(crate) fn list_origin(&self) -> &[Vector] {
+        &self.list_origin
     }
 
     fn lists_still_valid(&self, state: &Particles) -> bool {

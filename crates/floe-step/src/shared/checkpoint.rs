@@ -1,0 +1,118 @@
+//! Checkpoints of a fluid [`Simulation`]: everything that evolves from step to step, so that a
+//! restored run continues bit for bit as if it had never stopped (same thread count or not:
+//! results do not depend on it).
+//!
+//! Besides the particles, the clock and the moving parts of the walls, a checkpoint keeps the
+//! positions the neighbour lists were built at: lists rebuilt from them are the lists the run
+//! had (the particle order too, since the particles are stored in their current order), and the
+//! rebuild counter keeps the reordering on the same steps.
+
+use super::math::Vector;
+use super::simulation::Simulation;
+use super::sph::particles::Particles;
+use floe_math::FiniteAll;
+
+/// The evolving state of a [`Simulation`].
+#[derive(Clone, Debug, Default)]
+pub struct Checkpoint {
+    /// Particles in their current order.
+    pub particles: Particles,
+    /// Positions the neighbour lists were built at (empty: build them at the next step).
+    pub list_origin: Vec<Vector>,
+    /// Element positions, normals and velocities (they move with bodies).
+    pub element_position: Vec<Vector>,
+    /// See `element_position`.
+    pub element_normal: Vec<Vector>,
+    /// See `element_position`.
+    pub element_velocity: Vec<Vector>,
+    /// Simulated time [s].
+    pub time: f64,
+    /// Completed steps.
+    pub step: u64,
+    /// Last time step [s].
+    pub last_dt: f64,
+    /// Neighbour-list rebuilds so far (sets the steps that reorder the particles).
+    pub rebuilds: u64,
+    /// Right-hand-side evaluations so far.
+    pub rhs_evaluations: u64,
+    /// Pair evaluations so far.
+    pub pair_evaluations: u64,
+}
+
+impl Simulation {
+    /// The state to resume from (see [`Simulation::restore`]).
+    pub fn checkpoint(&self) -> Checkpoint {
+        Checkpoint {
+            particles: self.particles.clone(),
+            list_origin: self.list_origin().to_vec(),
+            element_position: self.elements.position.clone(),
+            element_normal: self.elements.normal.clone(),
+            element_velocity: self.elements.velocity.clone(),
+            time: self.time,
+            step: self.step,
+            last_dt: self.last_dt,
+            rebuilds: self.rebuilds,
+            rhs_evaluations: self.rhs_evaluations,
+            pair_evaluations: self.pair_evaluations,
+        }
+    }
+
+    /// Continues from `c`, taken from a simulation of the same scene. The elements must be as
+    /// many as this scene's; particles may differ in number from the scene's initial fill.
+    /// On error (the message names the bad part) nothing is changed.
+    pub fn restore(&mut self, c: Checkpoint) -> Result<(), String> {
+        let n = c.particles.len();
+        let p = &c.particles;
+        for (name, len) in [
+            ("volume", p.volume.len()),
+            ("mass", p.mass.len()),
+            ("momentum", p.momentum.len()),
+            ("transport", p.transport.len()),
+            ("id", p.id.len()),
+        ] {
+            if len != n {
+                return Err(format!("checkpoint {name} has {len} entries for {n} particles"));
+            }
+        }
+        if !c.list_origin.is_empty() && c.list_origin.len() != n {
+            return Err(format!("checkpoint list_origin has {} entries for {n} particles", c.list_origin.len()));
+        }
+        let m = self.elements.len();
+        for (name, len) in [
+            ("element_position", c.element_position.len()),
+            ("element_normal", c.element_normal.len()),
+            ("element_velocity", c.element_velocity.len()),
+        ] {
+            if len != m {
+                return Err(format!("checkpoint {name} has {len} entries, the scene has {m} elements"));
+            }
+        }
+        if !(c.time.is_finite() && c.last_dt.is_finite() && c.last_dt >= 0.0) {
+            return Err(format!("checkpoint time {} or last_dt {} is not valid", c.time, c.last_dt));
+        }
+        let finite = |v: &[Vector]| v.iter().all(|x| x.is_finite_all());
+        if !(finite(&p.position) && finite(&p.momentum) && finite(&c.list_origin)) {
+            return Err("checkpoint particle state is not finite".into());
+        }
+        let valid = |v: f64| v.is_finite() && v > 0.0;
+        if let Some(a) = (0..n).find(|&a| !(valid(p.volume[a]) && valid(p.mass[a]))) {
+            return Err(format!("checkpoint particle {a} has weight {} and mass {}", p.volume[a], p.mass[a]));
+        }
+        self.particles = c.particles;
+        self.elements.position = c.element_position;
+        self.elements.normal = c.element_normal;
+        self.elements.velocity = c.element_velocity;
+        self.time = c.time;
+        self.step = c.step;
+        self.last_dt = c.last_dt;
+        self.rebuilds = c.rebuilds;
+        self.rhs_evaluations = c.rhs_evaluations;
+        self.pair_evaluations = c.pair_evaluations;
+        if c.list_origin.is_empty() {
+            self.forget_lists();
+        } else {
+            self.build_lists_at(c.list_origin);
+        }
+        Ok(())
+    }
+}

@@ -1,0 +1,33 @@
+"""Checkpoint and restart: a run's full evolving state saved to an ``.npz`` file, so that a
+simulation of the same scene continues from it bit for bit as if it had never stopped.
+
+A checkpoint holds the particles (in their current order), the clock, the moving parts of the
+walls and the positions the neighbour lists were last built at (the lists are rebuilt from
+those, so the resumed run takes exactly the same arithmetic). It does not hold the scene: build
+the scene again (in code or from its scene file), then restore.
+"""
+
+from __future__ import annotations
+
+import os
+
+import numpy as np
+
+
+def save_checkpoint(sim, path: str | os.PathLike) -> None:
+    """Writes the state of ``sim`` (a :class:`floe.Simulation`) to ``path`` (``.npz``)."""
+    state = sim._core.checkpoint()
+    np.savez(path, **{k: np.asarray(v) for k, v in state.items()})
+
+
+def read_checkpoint(path: str | os.PathLike) -> dict:
+    """The entries of a checkpoint file as arrays and plain numbers."""
+    with np.load(path, allow_pickle=False) as f:
+        return {k: (f[k].item() if f[k].ndim == 0 else f[k]) for k in f.files}
+
+
+def load_checkpoint(sim, path: str | os.PathLike) -> None:
+    """Continues ``sim`` (built from the same scene as the saved run) from the checkpoint at
+    ``path``. A checkpoint of another kind, dimension or layout, or one that does not fit the
+    scene's walls, raises ValueError naming the entry; ``sim`` is then unchanged."""
+    sim._core.restore(read_checkpoint(path))

@@ -1,0 +1,68 @@
+"""Checkpoint and restart (issue: outputs, item 6): 200 steps straight, or 100 + save + load
+into a newly built simulation of the same scene + 100, give identical arrays (bit for bit, also
+with another thread count); bad checkpoints raise ValueError naming the entry."""
+
+import numpy as np
+import pytest
+
+import floe
+from floe.checkpoint import load_checkpoint, read_checkpoint, save_checkpoint
+
+
+def dam_break(dim, threads=2):
+    dx = 0.02 if dim == 2 else 0.05
+    scene = floe.Scene(dim, dx, threads=threads)
+    scene.add_box_walls([0.0] * dim, [0.9] + [0.3] * (dim - 2) + [0.6])
+    scene.fill_box([0.0] * dim, [0.6] + [0.3] * (dim - 2) + [0.3])
+    return scene.build()
+
+
+def arrays(sim):
+    return dict(positions=sim.positions, velocities=sim.velocities, mass=sim.mass, weights=sim.weights,
+                ids=sim.ids, time=np.array(sim.time), steps=np.array(sim.step_count))
+
+
+@pytest.mark.parametrize("dim", [2, 3])
+def test_restart_gives_the_same_trajectory(dim, tmp_path):
+    straight = dam_break(dim)
+    straight.steps(200)
+    first = dam_break(dim)
+    first.steps(100)
+    path = tmp_path / "run.npz"
+    save_checkpoint(first, path)
+    for threads in (2, 1):
+        resumed = dam_break(dim, threads)
+        load_checkpoint(resumed, path)
+        resumed.steps(100)
+        a, b = arrays(straight), arrays(resumed)
+        for key in a:
+            assert np.array_equal(a[key], b[key]), f"{dim}D, {threads} threads: {key} differs"
+
+
+def test_bad_checkpoints_raise_value_error_naming_the_entry(tmp_path):
+    sim = dam_break(2)
+    sim.steps(3)
+    path = tmp_path / "good.npz"
+    save_checkpoint(sim, path)
+    good = read_checkpoint(path)
+    before = sim.positions.copy()
+    cases = {
+        "mass": dict(good, mass=good["mass"][:-1]),
+        "kind": dict(good, kind="bodies"),
+        "dim": dict(good, dim=3),
+        "element_position": dict(good, element_position=good["element_position"][:-2]),
+        "format": dict(good, format=99),
+        "transport": dict(good, transport=np.full_like(good["transport"], 7)),
+    }
+    for name, state in cases.items():
+        bad = tmp_path / f"{name}.npz"
+        np.savez(bad, **{k: np.asarray(v) for k, v in state.items()})
+        with pytest.raises(ValueError, match=name):
+            load_checkpoint(sim, bad)
+    missing = {k: v for k, v in good.items() if k != "momentum"}
+    np.savez(tmp_path / "missing.npz", **{k: np.asarray(v) for k, v in missing.items()})
+    with pytest.raises(ValueError, match="momentum"):
+        load_checkpoint(sim, tmp_path / "missing.npz")
+    assert np.array_equal(sim.positions, before)
+    with pytest.raises(ValueError, match="dim 2 is not 3"):
+        load_checkpoint(dam_break(3), path)
