@@ -592,20 +592,26 @@ class BodySimulation:
         self.dim = core.dim
         self.kinds = list(kinds)
 
-    def run(self, until: float, output_interval: float | None = None, callback=None) -> None:
+    def run(self, until: float, output_interval: float | None = None, callback=None,
+            progress: bool = False) -> None:
         """Advances to time ``until`` [s] (the last step is shortened to land on it). With
         ``output_interval``, stops at every multiple of it and calls ``callback(simulation)``
-        (without, calls it once at the end). The GIL is released while stepping; Ctrl-C raises
-        KeyboardInterrupt and a failed step raises :class:`floe.SimulationError`, both leaving the
-        last good state readable."""
-        run_with_outputs(self, until, output_interval, callback)
+        (without, calls it once at the end). ``progress=True`` shows a progress bar on stderr
+        (simulated time, wall time, ETA, body-steps/s), moved at the output times. The GIL is
+        released while stepping; Ctrl-C raises KeyboardInterrupt and a failed step raises
+        :class:`floe.SimulationError`, both leaving the last good state readable."""
+        run_with_outputs(self, until, output_interval, callback, progress)
 
-    def advance(self, t: float) -> None:
-        """Advances to time ``t`` [s] (no callback)."""
+    def advance(self, t: float, progress: bool = False) -> None:
+        """Advances to time ``t`` [s] (no callback); ``progress=True`` shows a progress bar."""
         t = real("t", t)
         if t < self.time:
             raise ValueError(f"t = {t} lies before the current time {self.time}")
-        self._core.advance(t)
+        run_with_outputs(self, t, None, None, progress)
+
+    def _work(self) -> tuple[int, str]:
+        """Body steps so far (bodies × steps) and their unit, for the progress bar."""
+        return self.n_bodies * self.steps, "body-steps/s"
 
     def step(self, n: int = 1) -> None:
         """Takes exactly ``n`` time steps."""

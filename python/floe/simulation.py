@@ -3,34 +3,92 @@
 from __future__ import annotations
 
 import math
+import time
 
 import numpy as np
 
 from floe._checks import count, point, positive, real
 
 
-def run_with_outputs(sim, until: float, output_interval: float | None, callback) -> None:
-    """Advances ``sim`` (anything with ``time`` and ``_core.advance``) to ``until``, stopping at
-    every multiple of ``output_interval`` to call ``callback(sim)`` (without an interval, once at
-    the end)."""
+def run_with_outputs(sim, until: float, output_interval: float | None, callback,
+                     progress: bool | None = False) -> None:
+    """Advances ``sim`` (a :class:`Simulation` or :class:`floe.BodySimulation`) to ``until``,
+    stopping at every multiple of ``output_interval`` to call ``callback(sim)`` (without an
+    interval, once at the end). An output time within 1e-9 intervals of ``until`` is ``until``.
+    ``progress=True`` shows a :class:`Progress` bar on stderr, moved at the output times."""
     until = real("until", until)
     if until < sim.time:
         raise ValueError(f"until = {until} lies before the current time {sim.time}")
-    if output_interval is None:
-        sim._core.advance(until)
-        if callback is not None:
-            callback(sim)
+    if progress not in (True, False, None):
+        raise ValueError(f"progress must be True or False, got {progress!r}")
+    interval = None if output_interval is None else positive("output_interval", output_interval)
+    bar = Progress(sim, until) if progress else None
+    try:
+        for target in _output_times(sim.time, until, interval):
+            sim._core.advance(target)
+            if callback is not None:
+                callback(sim)
+            if bar is not None:
+                bar.update()
+    finally:
+        if bar is not None:
+            bar.close()
+
+
+def _output_times(start: float, until: float, interval: float | None):
+    """The times a run from ``start`` stops at: the multiples of ``interval`` after ``start``
+    and then ``until`` (only ``until`` without an interval)."""
+    if interval is None:
+        yield until
         return
-    interval = positive("output_interval", output_interval)
-    k = math.floor(sim.time / interval + 1e-9) + 1
-    while True:
-        target = min(k * interval, until)
-        sim._core.advance(target)
-        if callback is not None:
-            callback(sim)
-        if target >= until:
-            return
+    k = math.floor(start / interval + 1e-9) + 1
+    while k * interval < until - 1e-9 * interval:
+        yield k * interval
         k += 1
+    yield until
+
+
+class Progress:
+    """A tqdm bar on stderr for a run to ``until``: simulated time as the position (total
+    ``until``), wall time, ETA and the work rate as a postfix (particle-updates/s for fluid,
+    body-steps/s for bodies; from the simulation's ``_work()``). :meth:`update` redraws at most
+    every ``every`` seconds of wall time, so it costs nothing next to the stepping."""
+
+    def __init__(self, sim, until: float, every: float = 0.2):
+        from tqdm import tqdm
+
+        self.sim, self.every = sim, every
+        self.start_work, self.label = sim._work()
+        self.start = self.last = time.perf_counter()
+        self.bar = tqdm(total=until, initial=sim.time, unit="s", desc="floe", leave=True,
+                        bar_format="{desc} {percentage:3.0f}%|{bar}| t = {n:.4g}/{total:.4g} s "
+                                   "[{elapsed}<{remaining}{postfix}]")
+
+    def update(self, force: bool = False) -> None:
+        """Moves the bar to the simulation's time and refreshes the rate (throttled unless
+        ``force``)."""
+        now = time.perf_counter()
+        if not force and now - self.last < self.every:
+            return
+        self.last = now
+        work, _ = self.sim._work()
+        wall = now - self.start
+        if wall > 0:
+            rate = format_sizeof((work - self.start_work) / wall)
+            self.bar.set_postfix_str(f"{rate} {self.label}", refresh=False)
+        self.bar.update(self.sim.time - self.bar.n)
+
+    def close(self) -> None:
+        """Final update and close."""
+        self.update(force=True)
+        self.bar.close()
+
+
+def format_sizeof(value: float) -> str:
+    """A rate with an SI prefix, three significant digits (``1.23M``)."""
+    from tqdm import tqdm
+
+    return tqdm.format_sizeof(value)
 
 
 class Simulation:
@@ -41,12 +99,18 @@ class Simulation:
         self._core = core
         self.dim = core.dim
 
-    def run(self, until: float, output_interval: float | None = None, callback=None) -> None:
+    def run(self, until: float, output_interval: float | None = None, callback=None,
+            progress: bool = False) -> None:
         """Advances to time ``until`` [s]. With ``output_interval``, stops at every multiple of
-        it and calls ``callback(simulation)``. The GIL is released while stepping; Ctrl-C raises
-        KeyboardInterrupt and a failed step raises :class:`floe.SimulationError`, both leaving
-        the last good state readable."""
-        run_with_outputs(self, until, output_interval, callback)
+        it and calls ``callback(simulation)``. ``progress=True`` shows a progress bar on stderr
+        (simulated time, wall time, ETA, particle-updates/s), moved at the output times. The GIL
+        is released while stepping; Ctrl-C raises KeyboardInterrupt and a failed step raises
+        :class:`floe.SimulationError`, both leaving the last good state readable."""
+        run_with_outputs(self, until, output_interval, callback, progress)
+
+    def _work(self) -> tuple[int, str]:
+        """Particle updates so far (particles × steps) and their unit, for :class:`Progress`."""
+        return self.n_particles * self.step_count, "particle-updates/s"
 
     def relax(self, duration: float = 0.5, tau: float = 0.02) -> None:
         """Relaxed start (METHOD-NOTES §11): runs ``duration`` seconds with velocities damped as
