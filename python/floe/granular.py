@@ -75,7 +75,8 @@ def collapse_3d(friction_angle: float = 40.0, threads: int = 0, stiffness: float
     """Table 6.5: 1000 spheres, R = 0.02 m, 0.0335 kg each (ρ = 1000 kg/m³), k_n = 1e5 N/m, ε = 0.8,
     in a cubic column 0.6 m wide and high (r0 = 0.3 m, h0 = 0.6 m; 10³ lattice of pitch 0.06 m).
     ``stiffness`` overrides k_n (see :func:`stiffness_for_overlap`)."""
-    return column_scene(3, (10, 10, 10), 0.02, 0.06, 1000.0, friction_angle, stiffness=stiffness, threads=threads)
+    return column_scene(3, (10, 10, 10), 0.02, 0.06, 1000.0, friction_angle, stiffness=stiffness,
+                        threads=threads)
 
 
 @dataclass
@@ -155,7 +156,8 @@ def disc_pile(threads: int = 0, seed: int = 3, stiffness: float = 1e5) -> BodySc
     walls. ``stiffness`` overrides k_n (see :func:`stiffness_for_overlap`)."""
     rng = np.random.default_rng(seed)
     scene = BodyScene(3, threads=threads)
-    scene.add_material(restitution=0.5, friction=math.tan(math.radians(20.0)), stiffness=stiffness, model="soft")
+    scene.add_material(restitution=0.5, friction=math.tan(math.radians(20.0)), stiffness=stiffness,
+                       model="soft")
     scene.add_half_space([0, 0, 0], [0, 0, 1])
     for axis in range(2):
         for side in (-1.0, 1.0):
