@@ -50,6 +50,7 @@ import numpy as np
 
 from floe import _core
 from floe._checks import choice, count, point, positive, real, rows
+from floe.scenefile import SceneFileMixin, recorded
 from floe.simulation import run_with_outputs
 
 MODELS = {"hard", "soft"}
@@ -194,6 +195,7 @@ class BodyBuilder:
         self._bodies: list[dict] = []
 
     # ------------------------------------------------------------------- materials
+    @recorded
     def add_material(self, restitution: float = 0.5, friction: float = 0.0, stiffness: float = 1e5,
                      model: str = "hard", rolling_friction: float = 0.0) -> int:
         """A contact material; returns its id (0, 1, … in order).
@@ -208,6 +210,7 @@ class BodyBuilder:
         self._materials.append(_material(restitution, friction, stiffness, model, rolling_friction))
         return len(self._materials) - 1
 
+    @recorded
     def set_pair_material(self, a: int, b: int, restitution: float | None = None,
                           friction: float | None = None, stiffness: float | None = None,
                           model: str | None = None, rolling_friction: float | None = None) -> None:
@@ -249,6 +252,7 @@ class BodyBuilder:
     #   density=None, mass=None, material=0, velocity=None, angular_velocity=None, motion=None,
     #   trajectory=None, locks=None, rotation=None, external_force=None, external_torque=None
 
+    @recorded
     def add_ball(self, radius: float, position, *, density: float | None = None,
                  mass: float | None = None, material: int = 0, velocity=None, angular_velocity=None,
                  motion: str | None = None, trajectory=None, locks=None, rotation=None,
@@ -258,6 +262,7 @@ class BodyBuilder:
         size = [positive("radius", radius)]
         return self._add_solid("ball", size, [], position, locals())
 
+    @recorded
     def add_box(self, half_extents, position, *, density: float | None = None,
                 mass: float | None = None, material: int = 0, velocity=None, angular_velocity=None,
                 motion: str | None = None, trajectory=None, locks=None, rotation=None,
@@ -286,6 +291,7 @@ class BodyBuilder:
                 raise ValueError(f"half_extents must be positive, got {h} at index {k} in {half_extents!r}")
         return self._add_solid("box", he, [], position, locals())
 
+    @recorded
     def add_convex(self, points, position, *, density: float | None = None,
                    mass: float | None = None, material: int = 0, velocity=None, angular_velocity=None,
                    motion: str | None = None, trajectory=None, locks=None, rotation=None,
@@ -296,6 +302,7 @@ class BodyBuilder:
         pts = rows("points", points, self.dim, min_rows=self.dim + 1)
         return self._add_solid("convex", [], pts.tolist(), position, locals())
 
+    @recorded
     def add_capsule(self, half_height: float, radius: float, position, *,
                     density: float | None = None, mass: float | None = None, material: int = 0,
                     velocity=None, angular_velocity=None, motion: str | None = None,
@@ -306,6 +313,7 @@ class BodyBuilder:
         size = [positive("half_height", half_height), positive("radius", radius)]
         return self._add_solid("capsule", size, [], position, locals())
 
+    @recorded
     def add_cylinder(self, half_height: float, radius: float, position, *,
                      density: float | None = None, mass: float | None = None, material: int = 0,
                      velocity=None, angular_velocity=None, motion: str | None = None,
@@ -318,6 +326,7 @@ class BodyBuilder:
         size = [positive("half_height", half_height), positive("radius", radius)]
         return self._add_solid("cylinder", size, [], position, locals())
 
+    @recorded
     def add_dilated_disc(self, core_radius: float, border_radius: float, position, *,
                          density: float | None = None, mass: float | None = None, material: int = 0,
                          velocity=None, angular_velocity=None, motion: str | None = None,
@@ -332,6 +341,7 @@ class BodyBuilder:
         size = [real("core_radius", core_radius, 0.0), positive("border_radius", border_radius)]
         return self._add_solid("dilated_disc", size, [], position, locals())
 
+    @recorded
     def add_half_space(self, point_on_plane, normal, material: int = 0) -> int:
         """A fixed wall: the half-space through ``point_on_plane`` that is solid on the side
         opposite to ``normal`` (so ``normal`` points out of the wall, into the scene)."""
@@ -502,8 +512,9 @@ SETTINGS_DOC = """restitution_threshold : approach speeds below this get no boun
     steps_per_contact : soft contacts take Δt ≤ t_c / this (50)."""
 
 
-class BodyScene(BodyBuilder):
-    """A scene of rigid bodies and contacts without fluid (DEM).
+class BodyScene(BodyBuilder, SceneFileMixin):
+    """A scene of rigid bodies and contacts without fluid (DEM); :meth:`to_toml` /
+    :meth:`from_toml` write and read it as a scene file (see :mod:`floe.scenefile`).
 
     Parameters
     ----------
@@ -519,6 +530,7 @@ class BodyScene(BodyBuilder):
 
     __doc__ += "\n    " + SETTINGS_DOC
 
+    @recorded
     def __init__(self, dim: int, gravity=None, dt: float | None = None, threads: int = 0, *,
                  restitution_threshold: float | None = None, max_iterations: int | None = None,
                  tolerance: float | None = None, correction_fraction: float | None = None,
@@ -550,11 +562,13 @@ class BodyScene(BodyBuilder):
         )
         self._init_bodies()
 
+    @recorded
     def add_mesh_wall(self, vertices, triangles, material: int = 0) -> int:
         """A fixed wall on a 3D triangle mesh: ``vertices`` (n, 3), ``triangles`` (m, 3) vertex
         indices (open or closed; bodies collide with its surface from either side)."""
         return self._add_mesh_contact_wall(vertices, triangles, material)
 
+    @recorded
     def add_polyline_wall(self, vertices, material: int = 0) -> int:
         """A fixed wall along a 2D polyline through ``vertices`` (n, 2), n ≥ 2 (bodies collide
         with it from either side)."""

@@ -8,6 +8,7 @@ import numpy as np
 
 from floe import _core
 from floe._checks import _floats, choice, count, point, positive, real, rows
+from floe.scenefile import SceneFileMixin, recorded
 from floe.simulation import Simulation
 
 KERNELS = {"wendland", "cubic_spline"}
@@ -18,8 +19,9 @@ TRANSPORT = {"lagrangian", "eulerian"}
 WALLS = {"consistent", "conservative"}
 
 
-class Scene:
-    """A 2D or 3D scene under construction.
+class Scene(SceneFileMixin):
+    """A 2D or 3D scene under construction; :meth:`to_toml` / :meth:`from_toml` write and read it
+    as a scene file (see :mod:`floe.scenefile`).
 
     Parameters
     ----------
@@ -48,6 +50,7 @@ class Scene:
         bounding box grown by 4h (no bounds when there are no walls).
     """
 
+    @recorded
     def __init__(
         self,
         dim: int,
@@ -114,12 +117,14 @@ class Scene:
         self._core.configure(**self.options)
 
     # ----------------------------------------------------------------- walls
+    @recorded
     def add_box_walls(self, lower, upper, open_top: bool = False) -> int:
         """Walls of a rectangular (2D) or box (3D) tank, normals inside; returns the wall index."""
         return self._core.add_box_walls(
             point("lower", lower, self.dim), point("upper", upper, self.dim), bool(open_top)
         )
 
+    @recorded
     def add_wall_elements(self, positions, normals, sizes, name: str = "wall",
                           two_sided: bool = False) -> int:
         """A wall given directly as boundary elements: centres (k, dim), unit normals pointing
@@ -138,6 +143,7 @@ class Scene:
             )
         return self._core.add_wall_elements(name, p, n, s, bool(two_sided))
 
+    @recorded
     def add_polyline_wall(self, points, closed: bool = False, flip: bool = False,
                           name: str = "polyline", two_sided: bool = False) -> int:
         """A 2D wall along a polyline. Fluid lies on the left of the direction of travel (so a
@@ -149,6 +155,7 @@ class Scene:
         pos, nor, size = _core.polyline_elements(pts, bool(closed), self.dx)
         return self.add_wall_elements(pos, -nor if flip else nor, size, name, two_sided)
 
+    @recorded
     def add_mesh_wall(self, vertices, triangles=None, fluid: str = "inside",
                       name: str = "mesh") -> int:
         """A 3D wall on a triangle mesh, given as (vertices, triangles) arrays or as a pyvista
@@ -181,6 +188,7 @@ class Scene:
         return self.add_wall_elements(pos, -nor if flip else nor, size, name, fluid == "both")
 
     # ----------------------------------------------------------------- fluid
+    @recorded
     def fill_box(self, lower, upper, transport: str = "lagrangian") -> int:
         """Fills a box with a lattice of fluid at spacing dx, at rest in hydrostatic equilibrium
         below its own top; returns the number of particles."""
@@ -190,6 +198,7 @@ class Scene:
             choice("transport", transport, TRANSPORT),
         )
 
+    @recorded
     def fill_polygon(self, points, transport: str = "lagrangian") -> int:
         """Fills a closed 2D polygon with a lattice of fluid (points at least dx/2 inside)."""
         if self.dim != 2:
@@ -202,6 +211,7 @@ class Scene:
         inside = _points_in_polygon(grid, poly) & (_distance_to_polygon(grid, poly) >= 0.5 * self.dx - 1e-12)
         return self.add_fluid(grid[inside], transport)
 
+    @recorded
     def fill_mesh(self, surface, transport: str = "lagrangian") -> int:
         """Fills a closed pyvista surface with a lattice of fluid at spacing dx."""
         if self.dim != 3:
@@ -221,6 +231,7 @@ class Scene:
             inside = np.asarray(selected.point_data["SelectedPoints"]).astype(bool)
         return self.add_fluid(grid[inside], transport)
 
+    @recorded
     def add_fluid(self, points, transport: str = "lagrangian", velocities=None) -> int:
         """Adds fluid particles of volume dx^dim at the given points (one fill, in hydrostatic
         equilibrium below its highest particle + dx/2), at rest or with the given initial
