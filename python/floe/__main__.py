@@ -1,9 +1,20 @@
-"""Command line: ``floe demo [options]`` runs the default scene (a 2D dam break) and writes its
-surge-front CSV and a picture of the final state; ``floe demo --help`` lists the options."""
+"""Command line of floe:
+
+  floe demo [options]                    the default scene (a 2D dam break): writes its surge-front
+                                         CSV and a picture of the final state
+  floe run SCENE.toml --until T [options]
+                                         builds a scene file (floe.scenefile) and runs it to T
+                                         seconds, writing a time-series CSV and the final state
+                                         (.npz) into --out (default results/); options --interval,
+                                         --threads, --quiet, --vtk
+
+``floe <command> --help`` lists a command's options."""
 
 from __future__ import annotations
 
 import sys
+
+COMMANDS = ("demo", "run")
 
 
 def main(argv: list[str] | None = None) -> int:
@@ -17,7 +28,11 @@ def main(argv: list[str] | None = None) -> int:
         from floe.demo import main as demo
 
         return demo(rest)
-    print(f"floe: unknown command {command!r} (try 'floe demo')", file=sys.stderr)
+    if command == "run":
+        from floe.runner import main as run
+
+        return run(rest)
+    print(f"floe: unknown command {command!r} (one of {', '.join(COMMANDS)})", file=sys.stderr)
     return 2
 
 
