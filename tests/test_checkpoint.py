@@ -66,3 +66,58 @@ def test_bad_checkpoints_raise_value_error_naming_the_entry(tmp_path):
     assert np.array_equal(sim.positions, before)
     with pytest.raises(ValueError, match="dim 2 is not 3"):
         load_checkpoint(dam_break(3), path)
+
+
+def soft_column(dim, threads=2):
+    from floe import granular
+    counts = (6, 6) if dim == 2 else (4, 4, 4)
+    return granular.column_scene(dim, counts, 0.02, 0.05, 1000.0, 30.0, threads=threads).build()
+
+
+def hard_boxes(dim, threads=2):
+    scene = floe.BodyScene(dim, threads=threads)
+    scene.add_material(restitution=0.5, friction=0.3)
+    up = np.zeros(dim)
+    up[-1] = 1.0
+    scene.add_half_space(np.zeros(dim), up)
+    rng = np.random.default_rng(4)
+    for k in range(6):
+        at = np.zeros(dim)
+        at[0] = 0.05 * (k % 2)
+        at[-1] = 0.1 + 0.12 * k
+        rotation = rng.uniform(-0.3, 0.3, 1 if dim == 2 else 3)
+        scene.add_box([0.04] * dim, at, density=500.0, rotation=rotation[0] if dim == 2 else rotation)
+    return scene.build()
+
+
+def body_arrays(sim):
+    return dict(positions=sim.positions, rotations=sim.rotations, velocities=sim.velocities,
+                angular=sim.angular_velocities, impulses=sim.contact_impulses, time=np.array(sim.time),
+                steps=np.array(sim.steps), peak=np.array(sim.peak_overlap))
+
+
+@pytest.mark.parametrize("make", [soft_column, hard_boxes])
+@pytest.mark.parametrize("dim", [2, 3])
+def test_restart_of_bodies_gives_the_same_trajectory(make, dim, tmp_path):
+    """Soft contacts carry tangential springs and a pair list across the restart, hard ones the
+    warm start of the impulses: both must survive the file."""
+    straight, first = make(dim), make(dim)
+    straight.step(600)
+    first.step(300)
+    path = tmp_path / "bodies.npz"
+    save_checkpoint(first, path)
+    for threads in (2, 1):
+        resumed = make(dim, threads)
+        load_checkpoint(resumed, path)
+        resumed.step(300)
+        a, b = body_arrays(straight), body_arrays(resumed)
+        for key in a:
+            assert np.array_equal(a[key], b[key]), f"{make.__name__} {dim}D, {threads} threads: {key} differs"
+
+
+def test_a_fluid_checkpoint_is_refused_by_a_body_simulation(tmp_path):
+    fluid = dam_break(2)
+    fluid.steps(2)
+    save_checkpoint(fluid, tmp_path / "fluid.npz")
+    with pytest.raises(ValueError, match="kind"):
+        load_checkpoint(soft_column(2), tmp_path / "fluid.npz")

@@ -1,10 +1,12 @@
 """Checkpoint and restart: a run's full evolving state saved to an ``.npz`` file, so that a
 simulation of the same scene continues from it bit for bit as if it had never stopped.
 
-A checkpoint holds the particles (in their current order), the clock, the moving parts of the
-walls and the positions the neighbour lists were last built at (the lists are rebuilt from
-those, so the resumed run takes exactly the same arithmetic). It does not hold the scene: build
-the scene again (in code or from its scene file), then restore.
+A fluid checkpoint holds the particles (in their current order), the clock, the moving parts
+of the walls and the positions the neighbour lists were last built at (the lists are rebuilt
+from those, so the resumed run takes exactly the same arithmetic). A body (DEM) checkpoint holds
+every body's state, the soft pairs with their tangential springs, the poses the soft pair list
+was built at and the last step's hard impulses (the warm start of the next solve). Neither
+holds the scene: build the scene again (in code or from its scene file), then restore.
 """
 
 from __future__ import annotations
@@ -15,7 +17,8 @@ import numpy as np
 
 
 def save_checkpoint(sim, path: str | os.PathLike) -> None:
-    """Writes the state of ``sim`` (a :class:`floe.Simulation`) to ``path`` (``.npz``)."""
+    """Writes the state of ``sim`` (a :class:`floe.Simulation` or :class:`floe.BodySimulation`)
+    to ``path`` (``.npz``)."""
     state = sim._core.checkpoint()
     np.savez(path, **{k: np.asarray(v) for k, v in state.items()})
 

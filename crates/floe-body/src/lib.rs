@@ -25,7 +25,7 @@ macro_rules! dimension_modules {
         #[path = "../shared/motion.rs"]
         pub mod motion;
         pub use bodies::BodySet;
-        pub use body::{Locks, RigidBody};
+        pub use body::{BodyState, Locks, RigidBody};
         pub use mass::MassProperties;
         pub use motion::{Motion, Trajectory};
         pub use shape::{BodyShape, Shape};

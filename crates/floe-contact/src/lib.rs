@@ -27,7 +27,10 @@ macro_rules! dimension_modules {
         pub mod soft;
         #[path = "../shared/solver.rs"]
         pub mod solver;
+        #[path = "../shared/solver_state.rs"]
+        pub mod solver_state;
         pub use solver::{ContactRecord, ContactSettings, ContactSolver};
+        pub use solver_state::{ContactState, SoftPairState};
     };
 }
 

@@ -179,6 +179,17 @@ mod dim2 {
         vec![r.angle()]
     }
 
+    /// The unit complex number as stored, (re, im), for checkpoints (exact round trip).
+    pub const RAW_ROTATION_LEN: usize = 2;
+
+    pub fn raw_rotation(r: &Rotation) -> Vec<f64> {
+        vec![r.re, r.im]
+    }
+
+    pub fn rotation_from_raw(v: &[f64]) -> Rotation {
+        Rotation::new_unchecked(nalgebra::Complex::new(v[0], v[1]))
+    }
+
     pub fn angular(name: &str, v: &[f64]) -> Result<AngularVector, String> {
         len(name, v, 1)?;
         Ok(v[0])
@@ -254,6 +265,17 @@ mod dim3 {
         vec![r.w, r.i, r.j, r.k]
     }
 
+    /// The unit quaternion as stored, [w, x, y, z], for checkpoints (exact round trip).
+    pub const RAW_ROTATION_LEN: usize = 4;
+
+    pub fn raw_rotation(r: &Rotation) -> Vec<f64> {
+        rotation_components(r)
+    }
+
+    pub fn rotation_from_raw(v: &[f64]) -> Rotation {
+        Rotation::new_unchecked(nalgebra::Quaternion::new(v[0], v[1], v[2], v[3]))
+    }
+
     pub fn angular(name: &str, v: &[f64]) -> Result<AngularVector, String> {
         len(name, v, 3)?;
         Ok(AngularVector::new(v[0], v[1], v[2]))
@@ -268,10 +290,12 @@ macro_rules! body_bindings {
             use super::{guarded, len, material_table, stepping, BodySpec, MaterialSpec, PairSpec, SettingsSpec};
             use crate::convert::to_array2;
             use crate::run::run_detached;
-            use floe_step::$d::body::math::{angular_components, Rotation, Vector, ANGULAR_DIM, DIM};
-            use floe_step::$d::body::{BodySet, BodyShape, Locks, Motion, RigidBody, Trajectory};
-            use floe_step::$d::contact::ContactSettings;
-            use floe_step::$d::DemSimulation;
+            use floe_step::$d::body::math::{angular_components, AngularVector, Rotation, Vector, ANGULAR_DIM, DIM};
+            use floe_step::$d::body::{BodySet, BodyShape, BodyState, Locks, Motion, RigidBody, Trajectory};
+            use floe_step::$d::contact::geometry::ContactPoint;
+            use floe_step::$d::contact::hard::ImpulsePoint;
+            use floe_step::$d::contact::{ContactSettings, ContactState, SoftPairState};
+            use floe_step::$d::{DemCheckpoint, DemSimulation};
             use numpy::{PyArray1, PyArray2};
             use pyo3::exceptions::PyValueError;
             use pyo3::prelude::*;
@@ -592,6 +616,124 @@ macro_rules! body_bindings {
                     stepping(|| run_detached(py, |slice| sim.advance_for(t_end, slice)))
                 }
                 /// Takes exactly `n` steps without the GIL.
+                /// The full evolving state (see `floe_step::DemCheckpoint`) as a dict of arrays.
+                fn checkpoint<'py>(&self, py: Python<'py>) -> PyResult<Bound<'py, pyo3::types::PyDict>> {
+                    let c = self.inner.checkpoint();
+                    let d = pyo3::types::PyDict::new(py);
+                    d.set_item("format", crate::checkpoint::FORMAT)?;
+                    d.set_item("kind", "bodies")?;
+                    d.set_item("dim", DIM)?;
+                    let raw = |rs: &mut dyn Iterator<Item = &Rotation>| -> Vec<f64> { rs.flat_map(h::raw_rotation).collect() };
+                    let states = &c.states;
+                    d.set_item("com", to_array2(py, flat(states.iter().map(|s| &s.com)), DIM)?)?;
+                    d.set_item("rotation", to_array2(py, raw(&mut states.iter().map(|s| &s.rotation)), h::RAW_ROTATION_LEN)?)?;
+                    d.set_item("velocity", to_array2(py, flat(states.iter().map(|s| &s.velocity)), DIM)?)?;
+                    let w: Vec<f64> = states.iter().flat_map(|s| angular_components(&s.angular_velocity)).collect();
+                    d.set_item("angular_velocity", to_array2(py, w, ANGULAR_DIM)?)?;
+                    d.set_item("impulses", to_array2(py, flat(c.impulses.iter()), DIM)?)?;
+                    d.set_item("time", c.time)?;
+                    d.set_item("steps", c.steps)?;
+                    d.set_item("last_dt", c.last_dt)?;
+                    d.set_item("peak_overlap", c.peak_overlap)?;
+                    let soft = &c.contacts.soft;
+                    d.set_item("soft_a", PyArray1::from_vec(py, soft.iter().map(|p| p.a).collect()))?;
+                    d.set_item("soft_b", PyArray1::from_vec(py, soft.iter().map(|p| p.b).collect()))?;
+                    d.set_item("soft_history", to_array2(py, flat(soft.iter().map(|p| &p.history)), DIM)?)?;
+                    d.set_item("soft_displacement", to_array2(py, flat(soft.iter().map(|p| &p.displacement)), DIM)?)?;
+                    d.set_item("soft_touching", PyArray1::from_vec(py, soft.iter().map(|p| p.touching as u8).collect()))?;
+                    let built = &c.contacts.built_at;
+                    d.set_item("built_com", to_array2(py, flat(built.iter().map(|b| &b.0)), DIM)?)?;
+                    d.set_item("built_rotation", to_array2(py, raw(&mut built.iter().map(|b| &b.1)), h::RAW_ROTATION_LEN)?)?;
+                    let hard = &c.contacts.hard;
+                    d.set_item("hard_a", PyArray1::from_vec(py, hard.iter().map(|p| p.a).collect()))?;
+                    d.set_item("hard_b", PyArray1::from_vec(py, hard.iter().map(|p| p.b).collect()))?;
+                    d.set_item("hard_point", to_array2(py, flat(hard.iter().map(|p| &p.contact.point)), DIM)?)?;
+                    d.set_item("hard_normal", to_array2(py, flat(hard.iter().map(|p| &p.contact.normal)), DIM)?)?;
+                    let scalars = |f: fn(&ImpulsePoint) -> f64| PyArray1::from_vec(py, hard.iter().map(f).collect());
+                    d.set_item("hard_distance", scalars(|p| p.contact.distance))?;
+                    d.set_item("hard_restitution", scalars(|p| p.restitution))?;
+                    d.set_item("hard_friction", scalars(|p| p.friction))?;
+                    d.set_item("hard_size", scalars(|p| p.size))?;
+                    d.set_item("hard_normal_impulse", scalars(|p| p.normal_impulse))?;
+                    d.set_item("hard_tangential_impulse", to_array2(py, flat(hard.iter().map(|p| &p.tangential_impulse)), DIM)?)?;
+                    Ok(d)
+                }
+
+                /// Continues from a dict made by `checkpoint` of a simulation of the same scene.
+                fn restore(&mut self, state: &Bound<'_, pyo3::types::PyDict>) -> PyResult<()> {
+                    use crate::checkpoint::{array_of, check_header, rows_of, scalar};
+                    check_header(state, "bodies", DIM)?;
+                    let vectors = |key: &str| -> PyResult<Vec<Vector>> {
+                        Ok(rows_of(state, key, DIM)?.iter().map(|r| h::vector(r)).collect())
+                    };
+                    let rotations = |key: &str| -> PyResult<Vec<Rotation>> {
+                        Ok(rows_of(state, key, h::RAW_ROTATION_LEN)?.iter().map(|r| h::rotation_from_raw(r)).collect())
+                    };
+                    let angular: Vec<AngularVector> = rows_of(state, "angular_velocity", ANGULAR_DIM)?
+                        .iter()
+                        .map(|r| h::angular("angular_velocity", r))
+                        .collect::<Result<_, String>>()
+                        .map_err(PyValueError::new_err)?;
+                    let (com, rotation, velocity) = (vectors("com")?, rotations("rotation")?, vectors("velocity")?);
+                    let n = com.len();
+                    if rotation.len() != n || velocity.len() != n || angular.len() != n {
+                        return Err(PyValueError::new_err(format!(
+                            "checkpoint body states disagree in length: com {n}, rotation {}, velocity {}, angular_velocity {}",
+                            rotation.len(), velocity.len(), angular.len()
+                        )));
+                    }
+                    let states = (0..n)
+                        .map(|i| BodyState { com: com[i], rotation: rotation[i], velocity: velocity[i], angular_velocity: angular[i] })
+                        .collect();
+                    let (soft_a, soft_b) = (array_of::<u32>(state, "soft_a")?, array_of::<u32>(state, "soft_b")?);
+                    let (history, displacement) = (vectors("soft_history")?, vectors("soft_displacement")?);
+                    let touching = array_of::<u8>(state, "soft_touching")?;
+                    let m = soft_a.len();
+                    if [soft_b.len(), history.len(), displacement.len(), touching.len()].iter().any(|&l| l != m) {
+                        return Err(PyValueError::new_err("checkpoint soft_* entries disagree in length"));
+                    }
+                    let soft = (0..m)
+                        .map(|k| SoftPairState { a: soft_a[k], b: soft_b[k], history: history[k], displacement: displacement[k], touching: touching[k] != 0 })
+                        .collect();
+                    let (built_com, built_rotation) = (vectors("built_com")?, rotations("built_rotation")?);
+                    if built_com.len() != built_rotation.len() {
+                        return Err(PyValueError::new_err("checkpoint built_com and built_rotation disagree in length"));
+                    }
+                    let built_at = built_com.into_iter().zip(built_rotation).collect();
+                    let (hard_a, hard_b) = (array_of::<u32>(state, "hard_a")?, array_of::<u32>(state, "hard_b")?);
+                    let (point, normal) = (vectors("hard_point")?, vectors("hard_normal")?);
+                    let distance = array_of::<f64>(state, "hard_distance")?;
+                    let restitution = array_of::<f64>(state, "hard_restitution")?;
+                    let friction = array_of::<f64>(state, "hard_friction")?;
+                    let size = array_of::<f64>(state, "hard_size")?;
+                    let normal_impulse = array_of::<f64>(state, "hard_normal_impulse")?;
+                    let tangential = vectors("hard_tangential_impulse")?;
+                    let k = hard_a.len();
+                    let lengths = [hard_b.len(), point.len(), normal.len(), distance.len(), restitution.len(), friction.len(), size.len(), normal_impulse.len(), tangential.len()];
+                    if lengths.iter().any(|&l| l != k) {
+                        return Err(PyValueError::new_err("checkpoint hard_* entries disagree in length"));
+                    }
+                    let hard = (0..k)
+                        .map(|i| {
+                            let contact = ContactPoint { point: point[i], normal: normal[i], distance: distance[i] };
+                            let mut p = ImpulsePoint::new(hard_a[i], hard_b[i], contact, restitution[i], friction[i], size[i]);
+                            p.normal_impulse = normal_impulse[i];
+                            p.tangential_impulse = tangential[i];
+                            p
+                        })
+                        .collect();
+                    let c = DemCheckpoint {
+                        states,
+                        time: scalar(state, "time")?,
+                        steps: scalar(state, "steps")?,
+                        last_dt: scalar(state, "last_dt")?,
+                        impulses: vectors("impulses")?,
+                        peak_overlap: scalar(state, "peak_overlap")?,
+                        contacts: ContactState { soft, built_at, hard },
+                    };
+                    self.inner.restore(c).map_err(PyValueError::new_err)
+                }
+
                 /// Surface mesh of body `index` in its current pose: world-frame vertices
                 /// (n, dim) and faces (m, dim) of vertex indices (triangles in 3D, segments of
                 /// the outline in 2D), `resolution` segments around curved parts; a half-space

@@ -26,7 +26,7 @@ macro_rules! dimension_modules {
         pub mod scene;
         #[path = "../shared/simulation.rs"]
         pub mod simulation;
-        pub use checkpoint::Checkpoint;
+        pub use checkpoint::{Checkpoint, DemCheckpoint};
         pub use dem::DemSimulation;
         pub use scene::SceneBuilder;
         pub use simulation::Simulation;

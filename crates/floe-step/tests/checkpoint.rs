@@ -50,6 +50,24 @@ macro_rules! checkpoint_tests {
                 assert!(saved.particles.id.windows(2).any(|w| w[0] > w[1]), "the particles were never reordered");
             }
 
+            /// Reading loads, pressures and rates between steps leaves the run as it was (they
+            /// once rebuilt the run's neighbour lists, which moved later rebuilds).
+            #[test]
+            fn reading_outputs_does_not_change_the_run() {
+                let (mut quiet, mut watched) = (scene(2), scene(2));
+                for k in 0..150 {
+                    quiet.step(f64::INFINITY).unwrap();
+                    watched.step(f64::INFINITY).unwrap();
+                    if k % 7 == 0 {
+                        let _ = watched.wall_loads(&floe_step::$d::math::Vector::zeros());
+                        let _ = watched.element_pressures();
+                        let _ = watched.current_derivatives();
+                    }
+                }
+                assert!(same(&quiet, &watched));
+                assert_eq!(quiet.rhs_evaluations, watched.rhs_evaluations);
+            }
+
             #[test]
             fn bad_checkpoints_are_refused_and_change_nothing() {
                 let mut sim = scene(1);
@@ -75,3 +93,91 @@ macro_rules! checkpoint_tests {
 
 checkpoint_tests!(d2, 0.02);
 checkpoint_tests!(d3, 0.05);
+
+/// The same for bodies without fluid: a collapsing soft column (tangential springs, a soft
+/// pair list rebuilt on the way) and a hard box pile (warm-started impulses).
+macro_rules! dem_checkpoint_tests {
+    ($d:ident, $counts:expr, $boxes:expr) => {
+        mod $d {
+            use floe_step::$d::contact::ContactSettings;
+            use floe_step::$d::dem_presets::{box_pile, grain_material, granular_column};
+            use floe_step::$d::math::Vector;
+            use floe_step::$d::DemSimulation;
+
+            fn column(threads: usize) -> DemSimulation {
+                let (set, materials) =
+                    granular_column($counts, 0.02, 0.05, 1000.0, grain_material(30.0), 0.05).unwrap();
+                DemSimulation::new(set, materials, ContactSettings::default(), None, threads).unwrap()
+            }
+
+            fn boxes(threads: usize) -> DemSimulation {
+                let (set, materials) = box_pile($boxes, Vector::repeat(0.04), 0.1).unwrap();
+                DemSimulation::new(set, materials, ContactSettings::default(), None, threads).unwrap()
+            }
+
+            fn same(a: &DemSimulation, b: &DemSimulation) -> bool {
+                a.time() == b.time()
+                    && a.steps() == b.steps()
+                    && a.contact_impulses() == b.contact_impulses()
+                    && a.bodies.bodies.iter().zip(&b.bodies.bodies).all(|(p, q)| p.state == q.state)
+            }
+
+            fn check(make: fn(usize) -> DemSimulation, name: &str) {
+                let mut straight = make(2);
+                let mut first = make(2);
+                for _ in 0..300 {
+                    straight.step().unwrap();
+                    first.step().unwrap();
+                }
+                for _ in 0..300 {
+                    straight.step().unwrap();
+                }
+                let saved = first.checkpoint();
+                assert!(!saved.contacts.soft.is_empty() || !saved.contacts.hard.is_empty(), "{name}: no contacts");
+                for threads in [2, 1] {
+                    let mut resumed = make(threads);
+                    resumed.restore(saved.clone()).unwrap();
+                    for _ in 0..300 {
+                        resumed.step().unwrap();
+                    }
+                    assert!(same(&straight, &resumed), "{name}, {threads} threads: the resumed run differs");
+                }
+            }
+
+            #[test]
+            fn restored_soft_column_continues_bit_for_bit() {
+                check(column, "soft column");
+            }
+
+            #[test]
+            fn restored_hard_pile_continues_bit_for_bit() {
+                check(boxes, "hard pile");
+            }
+
+            #[test]
+            fn bad_dem_checkpoints_are_refused_and_change_nothing() {
+                let mut sim = column(1);
+                for _ in 0..50 {
+                    sim.step().unwrap();
+                }
+                let good = sim.checkpoint();
+                let before = sim.checkpoint();
+                let mut short = good.clone();
+                short.states.pop();
+                assert!(sim.restore(short).unwrap_err().contains("body states"));
+                let mut pair = good.clone();
+                if let Some(p) = pair.contacts.soft.first_mut() {
+                    p.b = 10_000;
+                }
+                assert!(sim.restore(pair).unwrap_err().contains("soft pair 0"));
+                let after = sim.checkpoint();
+                assert!(after.states == before.states && after.time == before.time);
+            }
+        }
+    };
+}
+
+mod dem {
+    dem_checkpoint_tests!(d2, [6, 6], [4, 4]);
+    dem_checkpoint_tests!(d3, [4, 4, 4], [3, 3, 3]);
+}

@@ -94,18 +94,18 @@ pub struct ContactSolver {
     broad: BroadPhase,
     boxes: Vec<Aabb>,
     candidates: Vec<(u32, u32)>,
-    soft_pairs: Vec<SoftPair>,
-    incidence: Incidence,
+    pub(super) soft_pairs: Vec<SoftPair>,
+    pub(super) incidence: Incidence,
     soft_forces: Vec<Option<PairForce>>,
     soft_average: Vec<(f64, Vector)>,
     soft_stage: Vec<Load>,
     soft_step: Vec<Load>,
     hard_records_from: usize,
-    built_at: Vec<(Vector, Rotation)>,
+    pub(super) built_at: Vec<(Vector, Rotation)>,
     skin: f64,
-    soft_possible: bool,
+    pub(super) soft_possible: bool,
     hard_possible: bool,
-    hard_points: Vec<ImpulsePoint>,
+    pub(super) hard_points: Vec<ImpulsePoint>,
     /// The hard points of the step before, with their impulses (warm start).
     previous_hard_points: Vec<ImpulsePoint>,
     records: Vec<ContactRecord>,
@@ -211,7 +211,7 @@ impl ContactSolver {
 
     /// Whether the pair is soft: both materials soft and at least one body a sphere, disc or
     /// dilated disc.
-    fn pair_is_soft(&self, a: &RigidBody, b: &RigidBody) -> bool {
+    pub(super) fn pair_is_soft(&self, a: &RigidBody, b: &RigidBody) -> bool {
         self.materials.pair(a.material, b.material).model == ContactModel::Soft && (is_soft_shape(a) || is_soft_shape(b))
     }
 
@@ -334,26 +334,33 @@ impl ContactSolver {
                 old_iter.next();
             }
             let kept = old_iter.peek().filter(|p| (p.a, p.b) == (a, b)).copied();
-            let pair = self.materials.pair(ba.material, bb.material);
-            let m_eff = 1.0 / (ba.inverse_mass() + bb.inverse_mass());
-            let m_eff_t = 1.0 / (tangential_inverse_mass(ba) + tangential_inverse_mass(bb));
-            let coefficients = SpringDashpot::new(&pair, m_eff, m_eff_t);
+            let fresh = self.new_soft_pair(bodies, a, b);
             self.soft_pairs.push(match kept {
-                Some(p) => SoftPair { coefficients, ..*p },
-                None => SoftPair {
-                    a,
-                    b,
-                    coefficients,
-                    history: Vector::zeros(),
-                    displacement: Vector::zeros(),
-                    touching: false,
-                    rolling_radius: 1.0 / (1.0 / rolling_radius(ba) + 1.0 / rolling_radius(bb)),
-                },
+                Some(p) => SoftPair { coefficients: fresh.coefficients, ..*p },
+                None => fresh,
             });
         }
         self.incidence.build(&self.soft_pairs, bodies.len());
         self.built_at.clear();
         self.built_at.extend(bodies.iter().map(|b| (b.state.com, b.state.rotation)));
+    }
+
+    /// A soft pair of bodies `a < b` not yet in contact: coefficients from their materials and
+    /// masses, rolling radius from their shapes.
+    pub(super) fn new_soft_pair(&self, bodies: &[RigidBody], a: u32, b: u32) -> SoftPair {
+        let (ba, bb) = (&bodies[a as usize], &bodies[b as usize]);
+        let pair = self.materials.pair(ba.material, bb.material);
+        let m_eff = 1.0 / (ba.inverse_mass() + bb.inverse_mass());
+        let m_eff_t = 1.0 / (tangential_inverse_mass(ba) + tangential_inverse_mass(bb));
+        SoftPair {
+            a,
+            b,
+            coefficients: SpringDashpot::new(&pair, m_eff, m_eff_t),
+            history: Vector::zeros(),
+            displacement: Vector::zeros(),
+            touching: false,
+            rolling_radius: 1.0 / (1.0 / rolling_radius(ba) + 1.0 / rolling_radius(bb)),
+        }
     }
 
     /// Adds the soft contact forces at the current body states to `loads` (stage `stage` of

@@ -7,6 +7,9 @@
 //! had (the particle order too, since the particles are stored in their current order), and the
 //! rebuild counter keeps the reordering on the same steps.
 
+use super::body::BodyState;
+use super::contact::ContactState;
+use super::dem::DemSimulation;
 use super::math::Vector;
 use super::simulation::Simulation;
 use super::sph::particles::Particles;
@@ -113,6 +116,77 @@ impl Simulation {
         } else {
             self.build_lists_at(c.list_origin);
         }
+        Ok(())
+    }
+}
+
+/// The evolving state of a [`DemSimulation`]: body states, clock, accumulated contact impulses
+/// and peak overlap, and the contact solver's state.
+#[derive(Clone, Debug, Default)]
+pub struct DemCheckpoint {
+    /// State of every body (walls included).
+    pub states: Vec<BodyState>,
+    /// Simulated time [s].
+    pub time: f64,
+    /// Completed steps.
+    pub steps: u64,
+    /// Last time step [s].
+    pub last_dt: f64,
+    /// Contact impulse every body received since the start [N·s].
+    pub impulses: Vec<Vector>,
+    /// Largest relative overlap since the start.
+    pub peak_overlap: f64,
+    /// Soft pairs, soft-list poses and the last hard impulses.
+    pub contacts: ContactState,
+}
+
+impl DemSimulation {
+    /// The state to resume from (see [`DemSimulation::restore`]).
+    pub fn checkpoint(&self) -> DemCheckpoint {
+        DemCheckpoint {
+            states: self.bodies.bodies.iter().map(|b| b.state).collect(),
+            time: self.time,
+            steps: self.steps,
+            last_dt: self.last_dt,
+            impulses: self.impulses.clone(),
+            peak_overlap: self.peak_overlap,
+            contacts: self.contacts.state(),
+        }
+    }
+
+    /// Continues from `c`, taken from a simulation of the same scene (same bodies in the same
+    /// order). On error (the message names the bad entry) nothing is changed.
+    pub fn restore(&mut self, c: DemCheckpoint) -> Result<(), String> {
+        let n = self.bodies.bodies.len();
+        if c.states.len() != n || c.impulses.len() != n {
+            return Err(format!("checkpoint has {} body states and {} impulses for {n} bodies", c.states.len(), c.impulses.len()));
+        }
+        if let Some(i) = c.states.iter().position(|s| {
+            !(s.com.is_finite_all()
+                && s.velocity.is_finite_all()
+                && s.angular_velocity.is_finite_all()
+                && super::body::math::rotation_log(&s.rotation).is_finite_all())
+        }) {
+            return Err(format!("checkpoint state of body {i} is not finite"));
+        }
+        if !(c.time.is_finite() && c.last_dt.is_finite() && c.peak_overlap.is_finite()) {
+            return Err(format!("checkpoint time {}, last_dt {} or peak_overlap {} is not finite", c.time, c.last_dt, c.peak_overlap));
+        }
+        let saved: Vec<BodyState> = self.bodies.bodies.iter().map(|b| b.state).collect();
+        for (b, s) in self.bodies.bodies.iter_mut().zip(&c.states) {
+            b.state = *s;
+        }
+        if let Err(e) = self.contacts.restore_state(c.contacts, &self.bodies.bodies) {
+            for (b, s) in self.bodies.bodies.iter_mut().zip(saved) {
+                b.state = s;
+            }
+            return Err(e);
+        }
+        self.time = c.time;
+        self.steps = c.steps;
+        self.last_dt = c.last_dt;
+        self.impulses = c.impulses;
+        self.peak_overlap = c.peak_overlap;
         Ok(())
     }
 }

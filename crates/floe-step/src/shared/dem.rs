@@ -16,14 +16,14 @@ const STAGES: [(f64, f64, f64); 3] = [(0.0, 1.0, 1.0), (0.75, 0.25, 0.5), (1.0 /
 pub struct DemSimulation {
     /// The bodies (read their states here).
     pub bodies: BodySet,
-    contacts: ContactSolver,
-    time: f64,
-    steps: u64,
+    pub(crate) contacts: ContactSolver,
+    pub(crate) time: f64,
+    pub(crate) steps: u64,
     fixed_dt: Option<f64>,
-    last_dt: f64,
+    pub(crate) last_dt: f64,
     loads: Vec<Load>,
-    impulses: Vec<super::body::math::Vector>,
-    peak_overlap: f64,
+    pub(crate) impulses: Vec<super::body::math::Vector>,
+    pub(crate) peak_overlap: f64,
     pool: std::sync::Arc<rayon::ThreadPool>,
 }
 

@@ -375,16 +375,36 @@ impl Simulation {
     /// Momentum rate every element gives the fluid in the current state (the element's load
     /// is its opposite); see `FluidSolver::element_loads`.
     pub fn element_loads(&mut self) -> Vec<Vector> {
-        let pool = self.pool.clone();
-        pool.install(|| {
-            self.rebuild_lists(false);
-            self.evaluate(None);
-            let radius = self.list_radius();
-            let grid = CellGrid::build(&self.particles.position, radius);
+        self.with_own_lists(|sim| {
+            sim.evaluate(None);
+            let radius = sim.list_radius();
+            let grid = CellGrid::build(&sim.particles.position, radius);
             let element_pairs =
-                NeighbourList::build(&self.elements.position, &self.particles.position, &grid, radius, false);
-            self.solver.element_loads(&self.particles, &self.elements, &element_pairs)
+                NeighbourList::build(&sim.elements.position, &sim.particles.position, &grid, radius, false);
+            sim.solver.element_loads(&sim.particles, &sim.elements, &element_pairs)
         })
+    }
+
+    /// Runs `f` on fresh neighbour lists of the current state (on the thread pool), then puts
+    /// the run's own lists and counters back: reading outputs between steps must not change
+    /// when the run rebuilds its lists (that would change the summation order of later steps).
+    fn with_own_lists<T: Send>(&mut self, f: impl FnOnce(&mut Self) -> T + Send) -> T {
+        let pool = self.pool.clone();
+        let saved = (
+            std::mem::take(&mut self.pairs),
+            std::mem::take(&mut self.numbering),
+            std::mem::take(&mut self.wall_pairs),
+            std::mem::take(&mut self.list_origin),
+            self.rhs_evaluations,
+            self.pair_evaluations,
+        );
+        let out = pool.install(|| {
+            self.rebuild_lists(false);
+            f(self)
+        });
+        (self.pairs, self.numbering, self.wall_pairs, self.list_origin, self.rhs_evaluations, self.pair_evaluations) =
+            saved;
+        out
     }
 
     /// Pressure on every wall element, `P_k = L_k·n_k/s_k` (3.73 for the conservative walls).
@@ -415,12 +435,10 @@ impl Simulation {
 
     /// The right-hand side of the current state (for tests of conservation and of loads).
     pub fn current_derivatives(&mut self) -> Derivatives {
-        let pool = self.pool.clone();
-        pool.install(|| {
-            self.rebuild_lists(false);
-            self.evaluate(None);
-        });
-        self.derivatives.clone()
+        self.with_own_lists(|sim| {
+            sim.evaluate(None);
+            sim.derivatives.clone()
+        })
     }
 
     /// Bytes of particle state and neighbour lists held per particle (state, two stage
