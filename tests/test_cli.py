@@ -66,12 +66,10 @@ def test_floe_run_writes_the_fluid_series_and_final_state(tmp_path):
     assert header[5:] == ["wall0_tank_fx", "wall0_tank_fz"]
     np.testing.assert_allclose(rows[:, 0], output_times(until, interval), rtol=0, atol=1e-12)
     assert rows[0, 1] == 0 and np.all(np.diff(rows[:, 1]) > 0)
-    # The same run in code, reading the wall loads at the same times (reading them rebuilds the
-    # neighbour lists, which changes the later steps at round-off level), gives the same last
-    # row and final state.
+    # The same run in code gives the same last row and final state (reading the wall loads at
+    # the output times, as the CLI does, does not change the run).
     sim = fluid_scene().build()
-    sim.wall_loads()
-    sim.run(until, output_interval=interval, callback=lambda s: s.wall_loads())
+    sim.run(until, output_interval=interval)
     assert rows[-1, 1] == sim.step_count
     assert rows[-1, 2] == sim.total_mass()
     assert rows[-1, 3] == 0.5 * np.dot(sim.mass, np.sum(sim.velocities ** 2, axis=1))
@@ -82,6 +80,27 @@ def test_floe_run_writes_the_fluid_series_and_final_state(tmp_path):
     for name in ("positions", "velocities", "pressure", "density", "mass", "weights", "ids"):
         np.testing.assert_array_equal(final[name], getattr(sim, name), err_msg=name)
     assert list(final["wall_names"]) == sim.wall_names
+
+
+@pytest.mark.parametrize("make", [fluid_scene, body_scene])
+def test_floe_run_resumes_from_its_checkpoint_bit_for_bit(make, tmp_path):
+    """0 → 0.012 s, then --resume to 0.02 s, ends in the state of one run 0 → 0.02 s (the same
+    output times, so the same steps)."""
+    path = tmp_path / "scene.toml"
+    make().to_toml(path)
+    whole, part = tmp_path / "whole", tmp_path / "part"
+    assert floe_cli("run", path, "--until", 0.02, "--interval", 0.004, "--out", whole, "--quiet").returncode == 0
+    assert floe_cli("run", path, "--until", 0.012, "--interval", 0.004, "--out", part, "--quiet").returncode == 0
+    resumed = floe_cli("run", path, "--until", 0.02, "--interval", 0.004, "--out", part, "--quiet",
+                       "--resume", part / "scene_checkpoint.npz")
+    assert resumed.returncode == 0, resumed.stderr
+    a, b = np.load(whole / "scene_final.npz"), np.load(part / "scene_final.npz")
+    assert sorted(a.files) == sorted(b.files)
+    for key in a.files:
+        np.testing.assert_array_equal(a[key], b[key], err_msg=key)
+    too_late = floe_cli("run", path, "--until", 0.01, "--out", part, "--quiet", "--resume",
+                        part / "scene_checkpoint.npz")
+    assert too_late.returncode == 2 and "--until" in too_late.stderr
 
 
 def test_floe_run_writes_the_body_series_with_the_default_interval(tmp_path):

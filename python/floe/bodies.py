@@ -627,6 +627,21 @@ class BodySimulation:
         """Body steps so far (bodies × steps) and their unit, for the progress bar."""
         return self.n_bodies * self.steps, "body-steps/s"
 
+    def save_checkpoint(self, path) -> None:
+        """Writes the full evolving state to ``path`` (``.npz``); a simulation built from the
+        same scene continues from it bit for bit with :meth:`load_checkpoint`
+        (see :mod:`floe.checkpoint`)."""
+        from floe.checkpoint import save_checkpoint
+
+        save_checkpoint(self, path)
+
+    def load_checkpoint(self, path) -> None:
+        """Continues from a checkpoint written by :meth:`save_checkpoint` of a simulation of the
+        same scene; a checkpoint that does not fit raises ValueError and changes nothing."""
+        from floe.checkpoint import load_checkpoint
+
+        load_checkpoint(self, path)
+
     def step(self, n: int = 1) -> None:
         """Takes exactly ``n`` time steps."""
         self._core.step(count("n", n))

@@ -8,6 +8,8 @@ Outputs in ``--out`` (default ``results/``), named after the scene file's stem:
   scenes: ``time, steps`` and the centre of mass and velocity of every body that is not a wall
   (``body<i>_<axis>``, ``body<i>_v<axis>``; half-spaces, meshes and polylines are left out).
 * ``<stem>_final.npz``: the final state (also written when the run stops early).
+* ``<stem>_checkpoint.npz``: a checkpoint of that state; ``--resume`` continues from one (the
+  resumed run is the same, bit for bit, as one that never stopped).
 * with ``--vtk``: a VTK time series (``<stem>.pvd`` and its frames) at the same times, written
   by ``floe.output`` (see :func:`vtk_output`).
 
@@ -43,6 +45,8 @@ def argument_parser() -> argparse.ArgumentParser:
     p.add_argument("--threads", type=int, default=None,
                    help="worker threads, 0 for one per core (default: the scene file's)")
     p.add_argument("--quiet", action="store_true", help="no progress bar or summary")
+    p.add_argument("--resume", default=None, metavar="CHECKPOINT",
+                   help="continue from a checkpoint of this scene (e.g. results/<stem>_checkpoint.npz)")
     p.add_argument("--vtk", action="store_true",
                    help="also write a VTK time series at the output times (needs floe.output)")
     return p
@@ -57,6 +61,10 @@ def main(argv: list[str] | None = None) -> int:
         options = {} if args.threads is None else {"threads": count("--threads", args.threads)}
         scene = scenefile.load(args.scene, **options)
         sim = scene.build()
+        if args.resume is not None:
+            sim.load_checkpoint(args.resume)
+            if sim.time >= until:
+                raise ValueError(f"--until {until} is not after the checkpoint's time {sim.time}")
         stem = os.path.splitext(os.path.basename(args.scene))[0]
         extra = vtk_output(args.out, stem) if args.vtk else None
     except (ValueError, OSError) as e:
@@ -112,7 +120,9 @@ def run(sim, until: float, interval: float, out: str, stem: str, *, progress: bo
         except KeyboardInterrupt:
             error = "interrupted"
     np.savez(npz_path, **final_state(sim))
-    return [csv_path, npz_path], error
+    checkpoint_path = os.path.join(out, f"{stem}_checkpoint.npz")
+    sim.save_checkpoint(checkpoint_path)
+    return [csv_path, npz_path, checkpoint_path], error
 
 
 # ---------------------------------------------------------------------------- outputs

@@ -121,6 +121,21 @@ class Simulation:
         duration = real("duration", duration, 0.0)
         self._core.relax(duration, tau)
 
+    def save_checkpoint(self, path) -> None:
+        """Writes the full evolving state to ``path`` (``.npz``); a simulation built from the
+        same scene continues from it bit for bit with :meth:`load_checkpoint`
+        (see :mod:`floe.checkpoint`)."""
+        from floe.checkpoint import save_checkpoint
+
+        save_checkpoint(self, path)
+
+    def load_checkpoint(self, path) -> None:
+        """Continues from a checkpoint written by :meth:`save_checkpoint` of a simulation of the
+        same scene; a checkpoint that does not fit raises ValueError and changes nothing."""
+        from floe.checkpoint import load_checkpoint
+
+        load_checkpoint(self, path)
+
     def steps(self, n: int) -> None:
         """Takes exactly ``n`` time steps."""
         self._core.steps(count("n", n))
