@@ -89,8 +89,9 @@ def test_floe_run_resumes_from_its_checkpoint_bit_for_bit(make, tmp_path):
     path = tmp_path / "scene.toml"
     make().to_toml(path)
     whole, part = tmp_path / "whole", tmp_path / "part"
-    assert floe_cli("run", path, "--until", 0.02, "--interval", 0.004, "--out", whole, "--quiet").returncode == 0
-    assert floe_cli("run", path, "--until", 0.012, "--interval", 0.004, "--out", part, "--quiet").returncode == 0
+    for until, out in ((0.02, whole), (0.012, part)):
+        done = floe_cli("run", path, "--until", until, "--interval", 0.004, "--out", out, "--quiet")
+        assert done.returncode == 0, done.stderr
     resumed = floe_cli("run", path, "--until", 0.02, "--interval", 0.004, "--out", part, "--quiet",
                        "--resume", part / "scene_checkpoint.npz")
     assert resumed.returncode == 0, resumed.stderr
