@@ -22,21 +22,24 @@ def arrays(sim):
                 ids=sim.ids, time=np.array(sim.time), steps=np.array(sim.step_count))
 
 
+def check_restart(make, dim, advance, steps, read, path):
+    """`steps` straight against `steps // 2` + checkpoint + restore (2 and 1 threads) + the rest."""
+    straight, first = make(dim), make(dim)
+    advance(straight, steps)
+    advance(first, steps // 2)
+    first.save_checkpoint(path)
+    for threads in (2, 1):
+        resumed = make(dim, threads)
+        resumed.load_checkpoint(path)
+        advance(resumed, steps - steps // 2)
+        a, b = read(straight), read(resumed)
+        for key in a:
+            assert np.array_equal(a[key], b[key]), f"{make.__name__} {dim}D, {threads} threads: {key} differs"
+
+
 @pytest.mark.parametrize("dim", [2, 3])
 def test_restart_gives_the_same_trajectory(dim, tmp_path):
-    straight = dam_break(dim)
-    straight.steps(200)
-    first = dam_break(dim)
-    first.steps(100)
-    path = tmp_path / "run.npz"
-    save_checkpoint(first, path)
-    for threads in (2, 1):
-        resumed = dam_break(dim, threads)
-        load_checkpoint(resumed, path)
-        resumed.steps(100)
-        a, b = arrays(straight), arrays(resumed)
-        for key in a:
-            assert np.array_equal(a[key], b[key]), f"{dim}D, {threads} threads: {key} differs"
+    check_restart(dam_break, dim, lambda s, n: s.steps(n), 200, arrays, tmp_path / "run.npz")
 
 
 def test_bad_checkpoints_raise_value_error_naming_the_entry(tmp_path):
@@ -101,18 +104,7 @@ def body_arrays(sim):
 def test_restart_of_bodies_gives_the_same_trajectory(make, dim, tmp_path):
     """Soft contacts carry tangential springs and a pair list across the restart, hard ones the
     warm start of the impulses: both must survive the file."""
-    straight, first = make(dim), make(dim)
-    straight.step(600)
-    first.step(300)
-    path = tmp_path / "bodies.npz"
-    save_checkpoint(first, path)
-    for threads in (2, 1):
-        resumed = make(dim, threads)
-        load_checkpoint(resumed, path)
-        resumed.step(300)
-        a, b = body_arrays(straight), body_arrays(resumed)
-        for key in a:
-            assert np.array_equal(a[key], b[key]), f"{make.__name__} {dim}D, {threads} threads: {key} differs"
+    check_restart(make, dim, lambda s, n: s.step(n), 600, body_arrays, tmp_path / "bodies.npz")
 
 
 def test_a_fluid_checkpoint_is_refused_by_a_body_simulation(tmp_path):

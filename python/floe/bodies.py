@@ -50,6 +50,7 @@ import numpy as np
 
 from floe import _core
 from floe._checks import choice, count, point, positive, real, rows
+from floe.checkpoint import CheckpointMixin
 from floe.scenefile import SceneFileMixin, recorded
 from floe.simulation import run_with_outputs
 
@@ -597,7 +598,7 @@ class BodyScene(BodyBuilder, SceneFileMixin):
 # -------------------------------------------------------------------------- simulation
 
 
-class BodySimulation:
+class BodySimulation(CheckpointMixin):
     """A running scene of bodies. Arrays are copies of the current state, one row per body in
     the order the bodies were added (walls included)."""
 
@@ -626,21 +627,6 @@ class BodySimulation:
     def _work(self) -> tuple[int, str]:
         """Body steps so far (bodies × steps) and their unit, for the progress bar."""
         return self.n_bodies * self.steps, "body-steps/s"
-
-    def save_checkpoint(self, path) -> None:
-        """Writes the full evolving state to ``path`` (``.npz``); a simulation built from the
-        same scene continues from it bit for bit with :meth:`load_checkpoint`
-        (see :mod:`floe.checkpoint`)."""
-        from floe.checkpoint import save_checkpoint
-
-        save_checkpoint(self, path)
-
-    def load_checkpoint(self, path) -> None:
-        """Continues from a checkpoint written by :meth:`save_checkpoint` of a simulation of the
-        same scene; a checkpoint that does not fit raises ValueError and changes nothing."""
-        from floe.checkpoint import load_checkpoint
-
-        load_checkpoint(self, path)
 
     def step(self, n: int = 1) -> None:
         """Takes exactly ``n`` time steps."""

@@ -34,3 +34,17 @@ def load_checkpoint(sim, path: str | os.PathLike) -> None:
     ``path``. A checkpoint of another kind, dimension or layout, or one that does not fit the
     scene's walls, raises ValueError naming the entry; ``sim`` is then unchanged."""
     sim._core.restore(read_checkpoint(path))
+
+
+class CheckpointMixin:
+    """``save_checkpoint`` / ``load_checkpoint`` methods for both simulation kinds."""
+
+    def save_checkpoint(self, path: str | os.PathLike) -> None:
+        """Writes the full evolving state to ``path`` (``.npz``); a simulation built from the
+        same scene continues from it bit for bit with :meth:`load_checkpoint`."""
+        save_checkpoint(self, path)
+
+    def load_checkpoint(self, path: str | os.PathLike) -> None:
+        """Continues from a checkpoint written by :meth:`save_checkpoint` of a simulation of the
+        same scene; a checkpoint that does not fit raises ValueError and changes nothing."""
+        load_checkpoint(self, path)

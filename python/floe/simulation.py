@@ -8,6 +8,7 @@ import time
 import numpy as np
 
 from floe._checks import count, point, positive, real
+from floe.checkpoint import CheckpointMixin
 
 
 def run_with_outputs(sim, until: float, output_interval: float | None, callback,
@@ -91,7 +92,7 @@ def format_sizeof(value: float) -> str:
     return tqdm.format_sizeof(value)
 
 
-class Simulation:
+class Simulation(CheckpointMixin):
     """Wraps the compiled simulation. Arrays are copies of the current (last good) state, in the
     solver's internal order; ``ids`` gives each particle's creation number."""
 
@@ -120,21 +121,6 @@ class Simulation:
         tau = positive("tau", tau)
         duration = real("duration", duration, 0.0)
         self._core.relax(duration, tau)
-
-    def save_checkpoint(self, path) -> None:
-        """Writes the full evolving state to ``path`` (``.npz``); a simulation built from the
-        same scene continues from it bit for bit with :meth:`load_checkpoint`
-        (see :mod:`floe.checkpoint`)."""
-        from floe.checkpoint import save_checkpoint
-
-        save_checkpoint(self, path)
-
-    def load_checkpoint(self, path) -> None:
-        """Continues from a checkpoint written by :meth:`save_checkpoint` of a simulation of the
-        same scene; a checkpoint that does not fit raises ValueError and changes nothing."""
-        from floe.checkpoint import load_checkpoint
-
-        load_checkpoint(self, path)
 
     def steps(self, n: int) -> None:
         """Takes exactly ``n`` time steps."""
