@@ -51,7 +51,7 @@ def run_vtk(args) -> dict:
     sim = dam_break(args.resolution, args.height, args.threads)
     writing = [0.0]
     with tempfile.TemporaryDirectory(dir=args.folder) as folder:
-        series = output.VtkSeries(folder, compression=args.compression)
+        series = output.VtkSeries(folder, compression=args.compression, walls=not args.no_walls)
 
         def frame(s) -> None:
             t0 = time.perf_counter()
@@ -82,6 +82,7 @@ def main(argv=None) -> None:
     p.add_argument("--interval", type=float, default=0.01, help="output interval [s] (default 0.01)")
     p.add_argument("--compression", default=None, choices=["zlib", "lz4", "lzma"],
                    help="VTK compression (default none)")
+    p.add_argument("--no-walls", action="store_true", help="leave the wall elements out of the frames")
     p.add_argument("--threads", type=int, default=0, help="worker threads (0: one per core)")
     p.add_argument("--folder", default=None, help="where the frames go (a temporary folder inside; "
                    "default the system's temporary folder)")
@@ -95,8 +96,9 @@ def main(argv=None) -> None:
     plain, stops, vtk = (fastest(runs[k]) for k in ("plain", "stops", "vtk"))
     n = vtk["frames"]
     print(f"2D dam break (floe demo scene), H/dx = {args.resolution}, {plain['particles']} particles, "
-          f"t = 0 to {args.until} s, {n} VTK frames every {args.interval} s, compression "
-          f"{args.compression}; fastest of {max(1, args.repeat)}")
+          f"t = 0 to {args.until} s, {n} VTK frames every {args.interval} s "
+          f"({'particles' if args.no_walls else 'particles and walls'}, compression {args.compression}); "
+          f"fastest of {max(1, args.repeat)}")
     print(f"  without outputs:          {plain['wall']:7.2f} s  ({plain['steps']} steps)")
     print(f"  stopping at every output: {stops['wall']:7.2f} s  ({stops['steps']} steps)")
     print(f"  with VTK output:          {vtk['wall']:7.2f} s  ({vtk['steps']} steps)")

@@ -85,6 +85,15 @@ def test_every_frame_file_reads_with_pv_read(tmp_path):
     assert combined.read().n_blocks == 2  # fluid and walls at every time
 
 
+@pytest.mark.parametrize("compression", ["zlib", "lz4", "lzma"])
+def test_compressed_frames_read_back(tmp_path, compression):
+    sim = small_tank(2)
+    paths = output.write_vtk(sim, tmp_path, step_index=3, compression=compression)
+    assert paths["fluid"].endswith("floe_fluid_000003.vtp")
+    np.testing.assert_array_equal(pv.read(paths["fluid"]).point_data["density"], sim.density)
+    assert set(output.write_vtk(sim, tmp_path, step_index=4, walls=False)) == {"fluid"}
+
+
 @pytest.mark.parametrize("dim", [2, 3])
 def test_body_series_reads_back(tmp_path, dim):
     sim = body_scene(dim)

@@ -1,8 +1,9 @@
 """VTK output of a run as time series that ParaView opens directly, and recorded histories.
 
-Every frame is one VTK XML PolyData file (``.vtp``) per kind of data, written through pyvista;
-a ``.pvd`` collection per kind lists the frames with their times, and ``<name>.pvd`` lists all
-kinds together (ParaView shows it as one multiblock data set per time):
+Every frame is one VTK XML PolyData file (``.vtp``) per kind of data, built as pyvista PolyData
+and written with raw appended binary data (optionally compressed); a ``.pvd`` collection per
+kind lists the frames with their times, and ``<name>.pvd`` lists all kinds together (ParaView
+shows it as one multiblock data set per time):
 
 * ``fluid``: the particles as a point cloud with point data ``velocity``, ``pressure``,
   ``density``, ``mass``, ``weight`` and ``id``;
@@ -158,13 +159,14 @@ def body_centres_polydata(sim):
     return centres
 
 
-def frame_meshes(sim, resolution: int = 24, half_space_extent: float = 1.0) -> dict:
-    """The data sets of one frame, by kind (see :data:`KINDS`): whatever ``sim`` offers."""
+def frame_meshes(sim, resolution: int = 24, half_space_extent: float = 1.0, walls: bool = True) -> dict:
+    """The data sets of one frame, by kind (see :data:`KINDS`): whatever ``sim`` offers
+    (``walls=False`` leaves out the wall elements)."""
     _check_simulation(sim)
     meshes = {}
     if _is_fluid(sim):
         meshes["fluid"] = fluid_polydata(sim)
-        walls = walls_polydata(sim)
+        walls = walls_polydata(sim) if walls else None
         if walls is not None:
             meshes["walls"] = walls
     if _is_bodies(sim):
@@ -200,51 +202,87 @@ def _compression(value):
     return value
 
 
+def save_vtp(mesh, path: str, compression: str | None = None) -> None:
+    """Writes a PolyData as VTK XML with raw appended binary data (ParaView's own layout: no
+    base64, so 2–3 times faster and a quarter smaller than pyvista's default inline binary)."""
+    from vtkmodules.vtkIOXML import vtkXMLPolyDataWriter
+
+    writer = vtkXMLPolyDataWriter()
+    writer.SetInputData(mesh)
+    writer.SetFileName(os.fspath(path))
+    writer.SetDataModeToAppended()
+    writer.EncodeAppendedDataOff()
+    compressors = {None: writer.SetCompressorTypeToNone, "zlib": writer.SetCompressorTypeToZLib,
+                   "lz4": writer.SetCompressorTypeToLZ4, "lzma": writer.SetCompressorTypeToLZMA}
+    compressors[_compression(compression)]()
+    if writer.Write() != 1:
+        raise OSError(f"VTK could not write {path!r}")
+
+
 def frame_file(name: str, kind: str, step_index: int) -> str:
     """The file name of one frame of one kind, e.g. ``floe_fluid_000012.vtp``."""
     return f"{name}_{kind}_{step_index:06d}.vtp"
 
 
 def write_vtk(sim, folder, *, step_index: int, name: str = "floe", resolution: int = 24,
-              half_space_extent: float = 1.0, compression: str | None = None) -> dict[str, str]:
+              half_space_extent: float = 1.0, compression: str | None = None,
+              walls: bool = True) -> dict[str, str]:
     """Writes one frame of ``sim`` into ``folder`` (created when missing), one ``.vtp`` file per
     kind (see the module documentation), named ``<name>_<kind>_<step_index:06d>.vtp``. Returns
     the paths by kind. No ``.pvd`` index: :class:`VtkSeries` writes that. ``compression``:
-    None (default, fastest), ``"zlib"``, ``"lz4"`` or ``"lzma"``."""
+    None (default, fastest), ``"zlib"``, ``"lz4"`` or ``"lzma"``. ``walls=False`` leaves out
+    the wall elements (computing their pressures is most of a small 2D frame's cost)."""
     step_index = count("step_index", step_index)
     folder, name, compression = _folder(folder), _name(name), _compression(compression)
     paths = {}
-    for kind, mesh in frame_meshes(sim, resolution, half_space_extent).items():
+    for kind, mesh in frame_meshes(sim, resolution, half_space_extent, bool(walls)).items():
         path = os.path.join(folder, frame_file(name, kind, step_index))
-        mesh.save(path, binary=True, compression=compression)
+        save_vtp(mesh, path, compression)
         paths[kind] = path
     return paths
+
+
+PVD_HEAD = ('<?xml version="1.0"?>\n<VTKFile type="Collection" version="0.1" byte_order="LittleEndian">\n'
+            "  <Collection>\n")
+PVD_TAIL = "  </Collection>\n</VTKFile>\n"
+
+
+def _dataset_line(entry) -> str:
+    """One ``<DataSet>`` line of a (time, file[, part]) entry."""
+    time, file = float(entry[0]), str(entry[1])
+    part = int(entry[2]) if len(entry) > 2 else 0
+    if not math.isfinite(time):
+        raise ValueError(f"time of {file!r} must be finite, got {time!r}")
+    return f'    <DataSet timestep="{time!r}" part="{part}" file={quoteattr(file)}/>\n'
 
 
 def write_pvd(path, datasets) -> None:
     """Writes a ParaView collection file listing ``datasets``: (time, file[, part]) tuples with
     ``file`` relative to the ``.pvd``'s folder. The file is replaced atomically, so a reader
     never sees half of it."""
-    lines = ['<?xml version="1.0"?>',
-             '<VTKFile type="Collection" version="0.1" byte_order="LittleEndian">',
-             "  <Collection>"]
-    for entry in datasets:
-        time, file = float(entry[0]), str(entry[1])
-        part = int(entry[2]) if len(entry) > 2 else 0
-        if not math.isfinite(time):
-            raise ValueError(f"time of {file!r} must be finite, got {time!r}")
-        lines.append(f'    <DataSet timestep="{time!r}" part="{part}" file={quoteattr(file)}/>')
-    lines += ["  </Collection>", "</VTKFile>", ""]
+    text = PVD_HEAD + "".join(_dataset_line(e) for e in datasets) + PVD_TAIL
     path = os.fspath(path)
     tmp = path + ".tmp"
     with open(tmp, "w", encoding="utf-8") as f:
-        f.write("\n".join(lines))
+        f.write(text)
     os.replace(tmp, path)
+
+
+def append_pvd(path, datasets) -> None:
+    """Adds ``datasets`` to a collection file written by :func:`write_pvd`, in place (the cost
+    does not grow with the number of frames)."""
+    tail = PVD_TAIL.encode()
+    with open(os.fspath(path), "r+b") as f:
+        f.seek(-len(tail), os.SEEK_END)
+        if f.read() != tail:
+            raise ValueError(f"{os.fspath(path)!r} does not end like a floe .pvd file")
+        f.seek(-len(tail), os.SEEK_END)
+        f.write(("".join(_dataset_line(e) for e in datasets) + PVD_TAIL).encode())
 
 
 class VtkSeries:
     """A VTK time series in ``folder``: every :meth:`write` (or call, so a series can be the
-    ``callback`` of :meth:`floe.Simulation.run`) writes one frame and rewrites the ``.pvd``
+    ``callback`` of :meth:`floe.Simulation.run`) writes one frame and adds it to the ``.pvd``
     indexes ``<name>_<kind>.pvd`` and ``<name>.pvd`` (all kinds), so an interrupted run can be
     opened too. Existing files of the same name are overwritten.
 
@@ -255,10 +293,11 @@ class VtkSeries:
     resolution, half_space_extent : body surface tessellation
         (:meth:`floe.BodySimulation.surface_mesh`).
     compression : None (default), ``"zlib"``, ``"lz4"`` or ``"lzma"``.
+    walls : write the fluid's wall elements (default True).
     """
 
     def __init__(self, folder, name: str = "floe", *, resolution: int = 24,
-                 half_space_extent: float = 1.0, compression: str | None = None):
+                 half_space_extent: float = 1.0, compression: str | None = None, walls: bool = True):
         self.folder = _folder(folder)
         self.name = _name(name)
         if count("resolution", resolution) < 3:
@@ -266,8 +305,10 @@ class VtkSeries:
         self.resolution = int(resolution)
         self.half_space_extent = positive("half_space_extent", half_space_extent)
         self.compression = _compression(compression)
+        self.walls = bool(walls)
         #: One (time, {kind: file name}) per frame written.
         self.frames: list[tuple[float, dict[str, str]]] = []
+        self._indexes: set[str] = set()
 
     @property
     def times(self) -> list[float]:
@@ -285,7 +326,7 @@ class VtkSeries:
         """Writes the current state of ``sim`` as the next frame; returns its paths by kind."""
         paths = write_vtk(sim, self.folder, step_index=len(self.frames), name=self.name,
                           resolution=self.resolution, half_space_extent=self.half_space_extent,
-                          compression=self.compression)
+                          compression=self.compression, walls=self.walls)
         self.frames.append((float(sim.time), {k: os.path.basename(p) for k, p in paths.items()}))
         self._write_indexes()
         return paths
@@ -293,13 +334,21 @@ class VtkSeries:
     __call__ = write
 
     def _write_indexes(self) -> None:
+        """Adds the last frame to the indexes (written whole the first time, appended after)."""
+        time, files = self.frames[-1]
         everything = []
         for part, kind in enumerate(KINDS):
-            entries = [(t, files[kind]) for t, files in self.frames if kind in files]
-            if entries:
-                write_pvd(self.pvd_path(kind), entries)
-                everything += [(t, f, part) for t, f in entries]
-        write_pvd(self.pvd_path(), everything)
+            if kind in files:
+                self._add_to_index(self.pvd_path(kind), [(time, files[kind])])
+                everything.append((time, files[kind], part))
+        self._add_to_index(self.pvd_path(), everything)
+
+    def _add_to_index(self, path: str, entries: list) -> None:
+        if path in self._indexes:
+            append_pvd(path, entries)
+        else:
+            write_pvd(path, entries)
+            self._indexes.add(path)
 
 
 def write_vtk_series(sim, folder, until: float, interval: float, *, name: str = "floe",
@@ -307,7 +356,7 @@ def write_vtk_series(sim, folder, until: float, interval: float, *, name: str = 
     """Runs ``sim`` to ``until`` [s], writing a VTK frame now and at every multiple of
     ``interval`` [s] (and at ``until``) into ``folder``; ``callback(sim)``, when given, is
     called after each frame. ``options`` go to :class:`VtkSeries` (``resolution``,
-    ``half_space_extent``, ``compression``). Returns the series (its ``frames`` and ``.pvd``
+    ``half_space_extent``, ``compression``, ``walls``). Returns the series (its ``frames`` and ``.pvd``
     paths). The solver only waits for the writing itself."""
     interval = positive("interval", interval)
     series = VtkSeries(folder, name, **options)
