@@ -249,10 +249,11 @@ def _quiet_window():
     """Silences VTK's warning about a missing X server while it falls back to EGL/OSMesa."""
     import pyvista as pv
 
-    if os.environ.get("DISPLAY") or os.environ.get("WAYLAND_DISPLAY"):
+    verbosity = getattr(pv, "vtk_verbosity", None)  # pyvista >= 0.45
+    if verbosity is None or os.environ.get("DISPLAY") or os.environ.get("WAYLAND_DISPLAY"):
         yield
         return
-    with pv.vtk_verbosity("error"):
+    with verbosity("error"):
         yield
 
 
