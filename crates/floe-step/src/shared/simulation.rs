@@ -385,11 +385,19 @@ impl Simulation {
         })
     }
 
-    /// Runs `f` on fresh neighbour lists of the current state (on the thread pool), then puts
-    /// the run's own lists and counters back: reading outputs between steps must not change
-    /// when the run rebuilds its lists (that would change the summation order of later steps).
+    /// Runs `f` (on the thread pool) with neighbour lists valid for the current state: the
+    /// run's own when they still are, otherwise fresh ones, after which the run's lists are put
+    /// back. Either way the run's lists and counters are as before: reading outputs between
+    /// steps must not change when the run rebuilds its lists (that would change the summation
+    /// order of later steps).
     fn with_own_lists<T: Send>(&mut self, f: impl FnOnce(&mut Self) -> T + Send) -> T {
         let pool = self.pool.clone();
+        let counters = (self.rhs_evaluations, self.pair_evaluations);
+        if self.list_origin.len() == self.particles.len() && self.lists_still_valid(&self.particles) {
+            let out = pool.install(|| f(self));
+            (self.rhs_evaluations, self.pair_evaluations) = counters;
+            return out;
+        }
         let saved = (
             std::mem::take(&mut self.pairs),
             std::mem::take(&mut self.numbering),
