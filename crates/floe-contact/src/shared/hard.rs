@@ -292,13 +292,19 @@ impl Row {
         if t.norm_squared() > cap * cap {
             t *= cap / t.norm();
         }
-        vb.linear += rb.inverse_mass.component_mul(&t);
-        va.linear -= ra.inverse_mass.component_mul(&t);
-        for k in 0..DIM {
-            vb.angular += self.turn_b[k] * t[k];
-            va.angular -= self.turn_a[k] * t[k];
-        }
+        self.apply_tangential(&t, (ra, rb), va, vb);
         self.tangential_impulse = t;
+    }
+
+    /// Applies the tangential impulse `j` (on `b`, its opposite on `a`) to the velocities.
+    #[inline]
+    fn apply_tangential(&self, j: &Vector, (ra, rb): (&Response, &Response), va: &mut Velocity, vb: &mut Velocity) {
+        vb.linear += rb.inverse_mass.component_mul(j);
+        va.linear -= ra.inverse_mass.component_mul(j);
+        for k in 0..DIM {
+            vb.angular += self.turn_b[k] * j[k];
+            va.angular -= self.turn_a[k] * j[k];
+        }
     }
 }
 
@@ -468,12 +474,7 @@ fn gauss_seidel_sweep(
                     let total =
                         if norm2 > (cap * k_t) * (cap * k_t) { scaled * (cap / norm2.sqrt()) } else { scaled / k_t };
                     let delta_t = total - row.tangential_impulse;
-                    vb.linear += rb.inverse_mass.component_mul(&delta_t);
-                    va.linear -= ra.inverse_mass.component_mul(&delta_t);
-                    for k in 0..DIM {
-                        vb.angular += row.turn_b[k] * delta_t[k];
-                        va.angular -= row.turn_a[k] * delta_t[k];
-                    }
+                    row.apply_tangential(&delta_t, (ra, rb), &mut va, &mut vb);
                     row.tangential_impulse = total;
                     change.tangential2 = change.tangential2.max(delta_t.norm_squared());
                 }
