@@ -3,6 +3,7 @@
 from __future__ import annotations
 
 import numbers
+import os
 
 import numpy as np
 
@@ -76,3 +77,37 @@ def rows(name: str, value, dim: int, min_rows: int = 1) -> np.ndarray:
         bad = int(np.argwhere(~np.isfinite(arr))[0][0])
         raise ValueError(f"{name} row {bad} is not finite: {arr[bad]}")
     return arr
+
+
+#: File name endings of the pictures floe writes.
+IMAGE_SUFFIXES = (".png", ".jpg", ".jpeg", ".bmp", ".tif", ".tiff")
+
+
+def image_size(name: str, value) -> tuple[int, int]:
+    """(width, height) in pixels, each an integer in 16..8192, or ValueError naming `name`."""
+    try:
+        w, h = value
+    except (TypeError, ValueError):
+        raise ValueError(f"{name} must be (width, height) in pixels, got {value!r}") from None
+    for v in (w, h):
+        if isinstance(v, bool) or not isinstance(v, numbers.Integral) or not 16 <= v <= 8192:
+            raise ValueError(f"{name} must be two integers in 16..8192, got {value!r}")
+    return int(w), int(h)
+
+
+def image_path(path, suffixes=IMAGE_SUFFIXES) -> str | None:
+    """``path`` checked: a file name with one of ``suffixes`` in an existing folder."""
+    if path is None:
+        return None
+    try:
+        path = os.fspath(path)
+    except TypeError:
+        raise ValueError(f"path must be a file path, got {path!r}") from None
+    if os.path.isdir(path):
+        raise ValueError(f"path {path!r} is a directory, not an image file")
+    if not path.lower().endswith(suffixes):
+        raise ValueError(f"path {path!r} must end with one of {list(suffixes)}")
+    folder = os.path.dirname(os.path.abspath(path))
+    if not os.path.isdir(folder):
+        raise ValueError(f"path {path!r}: folder {folder!r} does not exist")
+    return path

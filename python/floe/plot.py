@@ -18,13 +18,13 @@ serves through EGL (Debian: ``libegl1 libegl-mesa0 libgl1-mesa-dri``) or OSMesa
 from __future__ import annotations
 
 import contextlib
-import numbers
 import os
 
 import numpy as np
 
 from floe import output
-from floe._checks import count, positive
+from floe._checks import count, image_path, image_size, positive
+from floe.timeseries import history, time_series  # noqa: F401  (part of floe.plot)
 
 #: Per-particle fields :func:`state` can colour by (or give an array).
 FIELDS = ("pressure", "speed", "density", "mass", "weight", "id")
@@ -39,41 +39,10 @@ PRESETS = {
     "yz": ((1.0, 0.0, 0.0), (0.0, 0.0, 1.0), True),
 }
 CAMERAS = tuple(PRESETS)
-IMAGE_SUFFIXES = (".png", ".jpg", ".jpeg", ".bmp", ".tif", ".tiff")
 WALL_COLOUR, BODY_COLOUR, EDGE_COLOUR = "dimgray", "lightgray", "black"
 
 
 # ----------------------------------------------------------------------------- checks
-
-
-def _window_size(value) -> tuple[int, int]:
-    """(width, height) in pixels, each an integer in 16..8192."""
-    try:
-        w, h = value
-    except (TypeError, ValueError):
-        raise ValueError(f"window_size must be (width, height) in pixels, got {value!r}") from None
-    for v in (w, h):
-        if isinstance(v, bool) or not isinstance(v, numbers.Integral) or not 16 <= v <= 8192:
-            raise ValueError(f"window_size must be two integers in 16..8192, got {value!r}")
-    return int(w), int(h)
-
-
-def _image_path(path, suffixes=IMAGE_SUFFIXES) -> str | None:
-    """``path`` checked: a file name with one of ``suffixes`` in an existing folder."""
-    if path is None:
-        return None
-    try:
-        path = os.fspath(path)
-    except TypeError:
-        raise ValueError(f"path must be a file path, got {path!r}") from None
-    if os.path.isdir(path):
-        raise ValueError(f"path {path!r} is a directory, not an image file")
-    if not path.lower().endswith(suffixes):
-        raise ValueError(f"path {path!r} must end with one of {list(suffixes)}")
-    folder = os.path.dirname(os.path.abspath(path))
-    if not os.path.isdir(folder):
-        raise ValueError(f"path {path!r}: folder {folder!r} does not exist")
-    return path
 
 
 def _clim(value, values: np.ndarray) -> tuple[float, float]:
@@ -433,7 +402,7 @@ def state(sim=None, field="pressure", path=None, *, bodies=None, window_size=(80
     resolution, half_space_extent : body tessellation (:meth:`floe.BodySimulation.surface_mesh`).
     """
     fluid, bodies = _split(sim, bodies)
-    size, path = _window_size(window_size), _image_path(path)
+    size, path = image_size("window_size", window_size), image_path(path)
     dim = (fluid or bodies).dim
     planar = dim == 2 or bool(free_surface)
     slab = None
@@ -496,7 +465,7 @@ def _gif_path(path) -> str:
     if not str(path).lower().endswith(".gif"):
         raise ValueError(f"path {path!r}: animations are written as .gif only (MP4 needs "
                          f"ffmpeg/imageio-ffmpeg, not a floe dependency)")
-    return _image_path(path, (".gif",))
+    return image_path(path, (".gif",))
 
 
 def run_animation(sim, path, until: float, interval: float, *, fps: float = 10.0, **options) -> str:
@@ -507,88 +476,3 @@ def run_animation(sim, path, until: float, interval: float, *, fps: float = 10.0
     sim.run(until, output_interval=positive("interval", interval),
             callback=lambda s: pictures.append(state(s, **options)))
     return animation(pictures, path, fps=fps)
-
-
-# ------------------------------------------------------------------------ time series
-
-
-def _curve(name: str, t: np.ndarray, y) -> np.ndarray:
-    values = np.asarray(y, dtype=float)
-    if values.shape != t.shape:
-        raise ValueError(f"series {name!r} has shape {values.shape}, times {t.shape}")
-    return values
-
-
-def _figure(size: tuple[int, int], dpi: float):
-    from matplotlib.backends.backend_agg import FigureCanvasAgg
-    from matplotlib.figure import Figure
-
-    fig = Figure(figsize=(size[0] / dpi, size[1] / dpi), dpi=dpi, layout="constrained")
-    FigureCanvasAgg(fig)
-    return fig
-
-
-def time_series(times, series: dict, path=None, *, reference: dict | None = None, ylabel: str = "",
-                xlabel: str = "t [s]", title: str | None = None, size=(800, 500), dpi: float = 100.0,
-                logy: bool = False) -> np.ndarray:
-    """Plots ``series`` ({label: values}, one value per time) against ``times`` with matplotlib
-    (Agg, no display) and ``reference`` curves ({label: (t, y)}) dashed, in the colour of the
-    series of the same label when there is one. Returns the picture as an (h, w, 3) uint8
-    array of ``size`` = (width, height) pixels and writes it to ``path`` (PNG etc.) when
-    given."""
-    t = np.asarray(times, dtype=float)
-    if t.ndim != 1 or t.size == 0:
-        raise ValueError(f"times must be a non-empty 1-D array, got shape {t.shape}")
-    if not isinstance(series, dict) or not series:
-        raise ValueError(f"series must be a non-empty dict of label: values, got {series!r}")
-    if reference is not None and not isinstance(reference, dict):
-        raise ValueError(f"reference must be a dict of label: (t, y), got {reference!r}")
-    size, path = _window_size(size), _image_path(path)
-    dpi = positive("dpi", dpi)
-    fig = _figure(size, dpi)
-    ax = fig.add_subplot()
-    colours = {}
-    for name, y in series.items():
-        (line,) = ax.plot(t, _curve(name, t, y), label=str(name))
-        colours[name] = line.get_color()
-    for name, pair in (reference or {}).items():
-        try:
-            rt, ry = (np.asarray(v, dtype=float) for v in pair)
-        except (TypeError, ValueError):
-            raise ValueError(f"reference {name!r} must be a (t, y) pair, got {pair!r}") from None
-        ax.plot(rt, _curve(name, rt, ry), "--", color=colours.get(name), label=f"{name} (reference)")
-    ax.set_xlabel(xlabel)
-    ax.set_ylabel(ylabel)
-    if logy:
-        ax.set_yscale("log")
-    if title:
-        ax.set_title(title)
-    ax.grid(True, alpha=0.3)
-    ax.legend(fontsize="small")
-    fig.canvas.draw()
-    image = np.asarray(fig.canvas.buffer_rgba())[:, :, :3].copy()
-    if path:
-        fig.savefig(path, dpi=dpi)
-    return image
-
-
-#: Axis labels of the quantities of :func:`history`.
-QUANTITY_LABELS = {
-    "wall_force": "wall force [N] (N/m in 2D)", "wall_moment": "wall moment [N·m] (N·m/m in 2D)",
-    "probe_pressure": "pressure [Pa]", "position": "position [m]", "angle": "angle [rad]",
-    "velocity": "velocity [m/s]", "angular_velocity": "angular velocity [rad/s]",
-    "contact_force": "contact force [N] (N/m in 2D)",
-}
-
-
-def history(states, quantity: str, path=None, *, index=None, reference: dict | None = None,
-            ylabel: str | None = None, **options) -> np.ndarray:
-    """Plots ``quantity`` of recorded ``states`` (:class:`floe.output.Recorder`) over time:
-    body ``"position"``, ``"angle"``, ``"velocity"``, ``"angular_velocity"``,
-    ``"contact_force"``; fluid ``"wall_force"``, ``"wall_moment"``, ``"probe_pressure"``.
-    ``index`` picks bodies, walls or probes (default all); ``reference`` curves are keyed by the
-    labels of :func:`floe.output.series` (e.g. ``"body 1 z"``). ``options`` go to
-    :func:`time_series`."""
-    times, curves = output.series(states, quantity, index)
-    label = QUANTITY_LABELS[quantity] if ylabel is None else ylabel
-    return time_series(times, curves, path, reference=reference, ylabel=label, **options)
