@@ -39,6 +39,7 @@ pub mod d2 {
     dimension_modules!();
     pub mod glue;
     pub mod shape;
+    pub mod surface_elements;
     pub mod surface_mesh;
 }
 
