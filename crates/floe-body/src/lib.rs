@@ -51,5 +51,6 @@ pub mod d3 {
     pub mod dilated_disc;
     pub mod glue;
     pub mod shape;
+    pub mod surface_elements;
     pub mod surface_mesh;
 }
