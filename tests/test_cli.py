@@ -85,20 +85,33 @@ def test_floe_run_writes_the_fluid_series_and_final_state(tmp_path):
 @pytest.mark.parametrize("make", [fluid_scene, body_scene])
 def test_floe_run_resumes_from_its_checkpoint_bit_for_bit(make, tmp_path):
     """0 → 0.012 s, then --resume to 0.02 s, ends in the state of one run 0 → 0.02 s (the same
-    output times, so the same steps)."""
+    output times, so the same steps), and nothing of the first part is lost: the series CSV and
+    the VTK series continue (the same text and the same frames as the uninterrupted run's)."""
     path = tmp_path / "scene.toml"
     make().to_toml(path)
     whole, part = tmp_path / "whole", tmp_path / "part"
-    for until, out in ((0.02, whole), (0.012, part)):
-        done = floe_cli("run", path, "--until", until, "--interval", 0.004, "--out", out, "--quiet")
+    for until, out in ((0.02, whole), (0.03, part)):
+        done = floe_cli("run", path, "--until", until, "--interval", 0.004, "--out", out, "--quiet", "--vtk")
         assert done.returncode == 0, done.stderr
-    resumed = floe_cli("run", path, "--until", 0.02, "--interval", 0.004, "--out", part, "--quiet",
-                       "--resume", part / "scene_checkpoint.npz")
+    # The part run went past 0.012 s; resume from a checkpoint at 0.012 s drops its later rows.
+    early = tmp_path / "early"
+    done = floe_cli("run", path, "--until", 0.012, "--interval", 0.004, "--out", early, "--quiet")
+    assert done.returncode == 0, done.stderr
+    resumed = floe_cli("run", path, "--until", 0.02, "--interval", 0.004, "--out", part, "--quiet", "--vtk",
+                       "--resume", early / "scene_checkpoint.npz")
     assert resumed.returncode == 0, resumed.stderr
     a, b = np.load(whole / "scene_final.npz"), np.load(part / "scene_final.npz")
     assert sorted(a.files) == sorted(b.files)
     for key in a.files:
         np.testing.assert_array_equal(a[key], b[key], err_msg=key)
+    assert (whole / "scene_series.csv").read_text() == (part / "scene_series.csv").read_text()
+    import pyvista as pv
+    ra, rb = pv.get_reader(str(whole / "scene.pvd")), pv.get_reader(str(part / "scene.pvd"))
+    assert ra.time_values == rb.time_values and len(ra.time_values) == 6
+    for reader in (ra, rb):
+        reader.set_active_time_value(reader.time_values[-1])
+    la, lb = ra.read(), rb.read()
+    np.testing.assert_array_equal(la[0].points, lb[0].points)
     too_late = floe_cli("run", path, "--until", 0.01, "--out", part, "--quiet", "--resume",
                         part / "scene_checkpoint.npz")
     assert too_late.returncode == 2 and "--until" in too_late.stderr

@@ -200,3 +200,18 @@ def test_writing_leaves_the_run_alone(tmp_path):
     assert written.step_count == plain.step_count
     np.testing.assert_array_equal(written.positions, plain.positions)
     np.testing.assert_array_equal(written.pressure, plain.pressure)
+
+
+def test_a_series_resumed_at_a_time_keeps_the_earlier_frames_and_refuses_a_foreign_index(tmp_path):
+    """``VtkSeries(resume_at=t)`` (a run restarted from a checkpoint) keeps the frames before t
+    and numbers on; an index that is not a floe .pvd raises ValueError naming it."""
+    from floe.output import VtkSeries, write_pvd
+
+    write_pvd(tmp_path / "floe.pvd", [(0.0, "floe_fluid_000000.vtp", 0), (0.1, "floe_fluid_000001.vtp", 0),
+                                      (0.2, "floe_fluid_000002.vtp", 0)])
+    series = VtkSeries(tmp_path, resume_at=0.2)
+    assert series.times == [0.0, 0.1]
+    (tmp_path / "bad").mkdir()
+    (tmp_path / "bad" / "floe.pvd").write_text("<not xml")
+    with pytest.raises(ValueError, match="floe.pvd"):
+        VtkSeries(tmp_path / "bad", resume_at=1.0)

@@ -294,10 +294,14 @@ class VtkSeries:
         (:meth:`floe.BodySimulation.surface_mesh`).
     compression : None (default), ``"zlib"``, ``"lz4"`` or ``"lzma"``.
     walls : write the fluid's wall elements (default True).
+    resume_at : continue the series already in ``folder`` from this simulated time [s] (a run
+        restarted from a checkpoint): its frames before that time are kept and numbered on,
+        later ones are dropped from the indexes. None (default) starts a new series.
     """
 
     def __init__(self, folder, name: str = "floe", *, resolution: int = 24,
-                 half_space_extent: float = 1.0, compression: str | None = None, walls: bool = True):
+                 half_space_extent: float = 1.0, compression: str | None = None, walls: bool = True,
+                 resume_at: float | None = None):
         self.folder = _folder(folder)
         self.name = _name(name)
         if count("resolution", resolution) < 3:
@@ -309,6 +313,41 @@ class VtkSeries:
         #: One (time, {kind: file name}) per frame written.
         self.frames: list[tuple[float, dict[str, str]]] = []
         self._indexes: set[str] = set()
+        if resume_at is not None:
+            self.frames = self._earlier_frames(float(resume_at))
+            self._rewrite_indexes()
+
+    def _earlier_frames(self, before: float) -> list[tuple[float, dict[str, str]]]:
+        """The frames of the existing combined index earlier than ``before`` (none when there
+        is no index yet), in order."""
+        path = self.pvd_path()
+        if not os.path.exists(path):
+            return []
+        import xml.etree.ElementTree as ET
+
+        try:
+            entries = ET.parse(path).getroot().iter("DataSet")
+            frames: dict[float, dict[str, str]] = {}
+            for e in entries:
+                time, part, file = float(e.get("timestep")), int(e.get("part", 0)), e.get("file")
+                if time < before - 1e-12 * max(1.0, abs(before)):
+                    frames.setdefault(time, {})[KINDS[part]] = file
+        except (ET.ParseError, TypeError, ValueError, IndexError) as err:
+            raise ValueError(f"{path!r} is not a floe .pvd index ({err})") from None
+        return sorted(frames.items())
+
+    def _rewrite_indexes(self) -> None:
+        """Writes every index whole from :attr:`frames`."""
+        for kind in KINDS:
+            entries = [(t, files[kind]) for t, files in self.frames if kind in files]
+            if entries:
+                write_pvd(self.pvd_path(kind), entries)
+                self._indexes.add(self.pvd_path(kind))
+        everything = [(t, files[k], part) for t, files in self.frames
+                      for part, k in enumerate(KINDS) if k in files]
+        if everything:
+            write_pvd(self.pvd_path(), everything)
+            self._indexes.add(self.pvd_path())
 
     @property
     def times(self) -> list[float]:

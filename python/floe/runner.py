@@ -66,13 +66,19 @@ def main(argv: list[str] | None = None) -> int:
             if sim.time >= until:
                 raise ValueError(f"--until {until} is not after the checkpoint's time {sim.time}")
         stem = os.path.splitext(os.path.basename(args.scene))[0]
-        extra = vtk_output(args.out, stem) if args.vtk else None
+        resume_at = sim.time if args.resume is not None else None
+        extra = vtk_output(args.out, stem, resume_at) if args.vtk else None
     except (ValueError, OSError) as e:
         print(f"floe run: error: {e}", file=sys.stderr)
         return 2
     if not args.quiet:
         print(describe(sim, args.scene), flush=True)
-    paths, error = run(sim, until, interval, args.out, stem, progress=not args.quiet, extra=extra)
+    try:
+        paths, error = run(sim, until, interval, args.out, stem, progress=not args.quiet, extra=extra,
+                           resume=args.resume is not None)
+    except (ValueError, OSError) as e:
+        print(f"floe run: error: {e}", file=sys.stderr)
+        return 2
     if error is not None:
         print(f"floe run: stopped at t = {sim.time:.6g} s: {error}", file=sys.stderr)
     if not args.quiet:
@@ -92,19 +98,22 @@ def describe(sim, path: str) -> str:
 
 
 def run(sim, until: float, interval: float, out: str, stem: str, *, progress: bool = False,
-        extra=None) -> tuple[list[str], str | None]:
+        extra=None, resume: bool = False) -> tuple[list[str], str | None]:
     """Runs ``sim`` to ``until``, writing the series CSV (a row now and at every output time)
     and the final state into the folder ``out``; ``extra(sim)`` (if given) is called at every
-    output time too. Returns the paths written and the error that stopped the run early (None
-    when it reached ``until``)."""
+    output time too. With ``resume`` (a run restarted from a checkpoint) the rows of an existing
+    series CSV earlier than the current time are kept. Returns the paths written and the error
+    that stopped the run early (None when it reached ``until``)."""
     os.makedirs(out, exist_ok=True)
     csv_path = os.path.join(out, f"{stem}_series.csv")
     npz_path = os.path.join(out, f"{stem}_final.npz")
     columns, row = series_columns(sim)
+    earlier = earlier_rows(csv_path, columns, sim.time) if resume else []
     error = None
     with open(csv_path, "w", newline="") as f:
         writer = csv.writer(f)
         writer.writerow(columns)
+        writer.writerows(earlier)
 
         def output(s) -> None:
             writer.writerow(row(s))
@@ -192,13 +201,26 @@ def final_state(sim) -> dict[str, np.ndarray]:
     )
 
 
-def vtk_output(folder: str, name: str):
+def earlier_rows(path: str, columns: list[str], before: float) -> list[list[str]]:
+    """The rows of the series CSV at ``path`` with a time before ``before`` (none when there is
+    no such file); ValueError when its columns are not ``columns`` (another scene's series)."""
+    if not os.path.exists(path):
+        return []
+    with open(path, newline="") as f:
+        table = list(csv.reader(f))
+    if not table or table[0] != columns:
+        raise ValueError(f"{path!r} has other columns than this scene's series; move it away to resume")
+    return [r for r in table[1:] if float(r[0]) < before - 1e-12 * max(1.0, abs(before))]
+
+
+def vtk_output(folder: str, name: str, resume_at: float | None = None):
     """THE one place VTK output hooks in (``floe run --vtk``): a ``floe.output.VtkSeries`` of
     frames named ``name`` in ``folder``, imported only here and only when asked for; the run
-    calls it with the simulation at the start and at every output time. ValueError when
-    floe.output (or its VtkSeries) is not available."""
+    calls it with the simulation at the start and at every output time; ``resume_at`` continues
+    the series already there (``--resume``). ValueError when floe.output (or its VtkSeries) is
+    not available."""
     try:
         from floe.output import VtkSeries
     except ImportError as e:
         raise ValueError(f"--vtk needs floe.output.VtkSeries, which is not available ({e})") from None
-    return VtkSeries(folder, name)
+    return VtkSeries(folder, name) if resume_at is None else VtkSeries(folder, name, resume_at=resume_at)
