@@ -20,6 +20,8 @@ macro_rules! dimension_modules {
         pub mod body;
         #[path = "../shared/checks.rs"]
         pub mod checks;
+        #[path = "../shared/element_set.rs"]
+        pub mod element_set;
         #[path = "../shared/mass.rs"]
         pub mod mass;
         #[path = "../shared/motion.rs"]

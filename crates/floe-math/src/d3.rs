@@ -180,3 +180,22 @@ pub fn isotropic_scalar(inertia: &AngularInertia) -> Option<f64> {
 pub fn rolling_part(w: &AngularVector, n: &Vector) -> AngularVector {
     w - n * w.dot(n)
 }
+
+/// Cuts the triangle (a, b, c) into `n²` similar triangles, `n = max(1, ceil(longest edge /
+/// spacing))`, and calls `piece(centroid, n²)` for each (each piece has the area over n²).
+/// How wall and body elements are laid on triangles.
+pub fn subdivide_triangle(a: Vector, b: Vector, c: Vector, spacing: f64, mut piece: impl FnMut(Vector, f64)) {
+    let longest = (b - a).norm().max((c - b).norm()).max((a - c).norm());
+    let n = ((longest / spacing).ceil() as usize).max(1);
+    let (u, v) = ((b - a) / n as f64, (c - a) / n as f64);
+    let count = (n * n) as f64;
+    for i in 0..n {
+        for j in 0..n - i {
+            let o = a + u * i as f64 + v * j as f64;
+            piece(o + (u + v) / 3.0, count);
+            if i + j + 1 < n {
+                piece(o + (u + v) * (2.0 / 3.0), count);
+            }
+        }
+    }
+}

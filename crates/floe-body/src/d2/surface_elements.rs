@@ -43,68 +43,11 @@
 //! | rectangle 1 × 0.5, spacing 0.025 | 120 |
 //! | capsule, half height 0.5, radius 0.25, spacing 0.025 | 144 |
 
-use super::math::{Matrix, Vector};
+use super::element_set::pieces;
+pub use super::element_set::SurfaceElements;
+use super::math::Vector;
 use super::shape::{BodyShape, Shape};
 use std::f64::consts::{FRAC_PI_2, PI};
-
-/// Boundary surface elements of a body in its own frame, one entry per element in each list.
-#[derive(Clone, Debug, Default, PartialEq)]
-pub struct SurfaceElements {
-    /// Centres of the elements, on the outline, body frame, m.
-    pub position: Vec<Vector>,
-    /// Unit normals pointing out of the body (into the fluid), body frame.
-    pub normal: Vec<Vector>,
-    /// Lengths of the elements, m (per metre of span).
-    pub size: Vec<f64>,
-}
-
-impl SurfaceElements {
-    /// Number of elements.
-    pub fn len(&self) -> usize {
-        self.size.len()
-    }
-
-    /// Whether there are no elements.
-    pub fn is_empty(&self) -> bool {
-        self.size.is_empty()
-    }
-
-    /// Total length `Σ s`, m.
-    pub fn total_size(&self) -> f64 {
-        pairwise(0, self.len(), &|k| self.size[k])
-    }
-
-    /// Vector length `Σ s n`: zero for a closed outline.
-    pub fn vector_area(&self) -> Vector {
-        pairwise(0, self.len(), &|k| self.normal[k] * self.size[k])
-    }
-
-    /// `Σ s x nᵀ` (entry `(i, j)` is `Σ s x_i n_j`): `V I` for a closed outline of area `V`.
-    pub fn moment(&self) -> Matrix {
-        pairwise(0, self.len(), &|k| self.position[k] * self.normal[k].transpose() * self.size[k])
-    }
-
-    fn push(&mut self, position: Vector, normal: Vector, size: f64) {
-        self.position.push(position);
-        self.normal.push(normal);
-        self.size.push(size);
-    }
-}
-
-/// `Σ f(k)` for `k` in `lo..hi`, summed pairwise so that millions of terms keep their digits.
-fn pairwise<T: std::ops::Add<Output = T> + Default>(lo: usize, hi: usize, f: &impl Fn(usize) -> T) -> T {
-    if hi - lo <= 16 {
-        (lo..hi).fold(T::default(), |sum, k| sum + f(k))
-    } else {
-        let mid = lo + (hi - lo) / 2;
-        pairwise(lo, mid, f) + pairwise(mid, hi, f)
-    }
-}
-
-/// How many pieces of about `spacing` a length `length` is cut into (at least one).
-fn pieces(length: f64, spacing: f64) -> usize {
-    ((length / spacing).round() as usize).max(1)
-}
 
 /// Elements on the segment a→b, `n = max(1, round(|b − a|/s))` equal pieces with one element at
 /// each midpoint; the normal is `(b − a)` turned by +90° (`left`) or −90°, normalised.
@@ -188,9 +131,6 @@ fn bisect(f: impl Fn(f64) -> f64, mut lo: f64, mut hi: f64) -> f64 {
     0.5 * (lo + hi)
 }
 
-/// More elements than this is taken for a mistaken spacing rather than a wish.
-const MAX_ELEMENTS: f64 = 1e8;
-
 impl BodyShape {
     /// Boundary surface elements of the body's outline, in the body frame, at spacing ≈
     /// `spacing` (lengths between about 0.5 and 1.5 `spacing`, except on polygon edges or
@@ -209,26 +149,7 @@ impl BodyShape {
     /// the body (its [`BodyShape::characteristic_size`], or for a polyline its largest extent)
     /// or would give more than 10⁸ elements, and for half-planes.
     pub fn surface_elements(&self, spacing: f64) -> Result<SurfaceElements, String> {
-        if !(spacing.is_finite() && spacing > 0.0) {
-            return Err(format!("the element spacing must be positive and finite, got {spacing}"));
-        }
-        if let Shape::HalfSpace { .. } = self.shape() {
-            return Err("a half-plane has no bounded surface to lay body elements on: \
-                        it is a wall, whose elements the fluid's wall builders lay"
-                .into());
-        }
-        let (lo, hi) = self.aabb(&Vector::zeros(), &Default::default());
-        let extent = hi - lo;
-        let size = match self.characteristic_size() {
-            s if s.is_finite() => s,
-            _ => extent.max(),
-        };
-        if spacing > size {
-            return Err(format!("the element spacing {spacing} is larger than the body (its size is {size})"));
-        }
-        if 2.0 * (extent.x + extent.y) / spacing > MAX_ELEMENTS {
-            return Err(format!("the element spacing {spacing} would give more than {MAX_ELEMENTS:e} elements"));
-        }
+        self.check_element_spacing(spacing)?;
         let mut out = SurfaceElements::default();
         match self.shape() {
             Shape::Ball { radius } => disc(&mut out, *radius, spacing),

@@ -33,68 +33,12 @@ mod revolved;
 #[cfg(test)]
 mod tests;
 
+pub use super::element_set::SurfaceElements;
 use super::glue::from_parry;
-use super::math::{Matrix, Rotation, Vector};
+use super::math::Vector;
 use super::shape::{BodyShape, Shape};
 use revolved::{flat_disc, Arc};
 use std::f64::consts::PI;
-
-/// Boundary surface elements of a body in its own frame, one entry per element in each list.
-#[derive(Clone, Debug, Default, PartialEq)]
-pub struct SurfaceElements {
-    /// Centres of the elements, on the surface, body frame, m.
-    pub position: Vec<Vector>,
-    /// Unit normals pointing out of the body (into the fluid), body frame.
-    pub normal: Vec<Vector>,
-    /// Areas of the elements, m².
-    pub size: Vec<f64>,
-}
-
-impl SurfaceElements {
-    /// Number of elements.
-    pub fn len(&self) -> usize {
-        self.size.len()
-    }
-
-    /// Whether there are no elements.
-    pub fn is_empty(&self) -> bool {
-        self.size.is_empty()
-    }
-
-    /// Total area `Σ s`, m².
-    pub fn total_size(&self) -> f64 {
-        pairwise(0, self.len(), &|k| self.size[k])
-    }
-
-    /// Vector area `Σ s n`: zero for a closed surface.
-    pub fn vector_area(&self) -> Vector {
-        pairwise(0, self.len(), &|k| self.normal[k] * self.size[k])
-    }
-
-    /// `Σ s x nᵀ` (entry `(i, j)` is `Σ s x_i n_j`): `V I` for a closed surface of volume `V`.
-    pub fn moment(&self) -> Matrix {
-        pairwise(0, self.len(), &|k| self.position[k] * self.normal[k].transpose() * self.size[k])
-    }
-
-    fn push(&mut self, position: Vector, normal: Vector, size: f64) {
-        self.position.push(position);
-        self.normal.push(normal);
-        self.size.push(size);
-    }
-}
-
-/// `Σ f(k)` for `k` in `lo..hi`, summed pairwise so that millions of terms keep their digits.
-fn pairwise<T: std::ops::Add<Output = T> + Default>(lo: usize, hi: usize, f: &impl Fn(usize) -> T) -> T {
-    if hi - lo <= 16 {
-        (lo..hi).fold(T::default(), |sum, k| sum + f(k))
-    } else {
-        let mid = lo + (hi - lo) / 2;
-        pairwise(lo, mid, f) + pairwise(mid, hi, f)
-    }
-}
-
-/// More elements than this is taken for a mistaken spacing rather than a wish.
-const MAX_ELEMENTS: f64 = 1e8;
 
 /// The upper quarter arc (`θ ∈ [0, π/2]`, centre `(ρ0, z0)`) and the lower one (`[−π/2, 0]`,
 /// centre `(ρ0, −z0)`) of profile circles of radius `a`, each with `atom` folded in at its pole.
@@ -124,26 +68,7 @@ impl BodyShape {
     /// the body (its [`BodyShape::characteristic_size`], or for a mesh its largest extent) or
     /// would give more than 10⁸ elements, and for half-spaces.
     pub fn surface_elements(&self, spacing: f64) -> Result<SurfaceElements, String> {
-        if !(spacing.is_finite() && spacing > 0.0) {
-            return Err(format!("the element spacing must be positive and finite, got {spacing}"));
-        }
-        if let Shape::HalfSpace { .. } = self.shape() {
-            return Err("a half-space has no bounded surface to lay body elements on: \
-                        it is a wall, whose elements the fluid's wall builders lay"
-                .into());
-        }
-        let (lo, hi) = self.aabb(&Vector::zeros(), &Rotation::identity());
-        let e = hi - lo;
-        let size = match self.characteristic_size() {
-            s if s.is_finite() => s,
-            _ => e.max(),
-        };
-        if spacing > size {
-            return Err(format!("the element spacing {spacing} is larger than the body (its size is {size})"));
-        }
-        if 2.0 * (e.x * e.y + e.y * e.z + e.z * e.x) / (spacing * spacing) > MAX_ELEMENTS {
-            return Err(format!("the element spacing {spacing} would give more than {MAX_ELEMENTS:e} elements"));
-        }
+        self.check_element_spacing(spacing)?;
         let mut out = SurfaceElements::default();
         let s = spacing;
         match self.shape() {

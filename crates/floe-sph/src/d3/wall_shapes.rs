@@ -2,7 +2,7 @@
 //! box tanks.
 
 use super::elements::Elements;
-use super::math::Vector;
+use super::math::{subdivide_triangle, Vector};
 
 /// Elements on the triangle (a, b, c): it is cut into n² similar triangles with n chosen so
 /// that their edges are no longer than ≈ `spacing`; one element at each centroid. The normal is
@@ -14,19 +14,7 @@ pub fn triangle(a: Vector, b: Vector, c: Vector, spacing: f64) -> Elements {
     if area <= 0.0 {
         return out;
     }
-    let longest = (b - a).norm().max((c - b).norm()).max((a - c).norm());
-    let n = ((longest / spacing).ceil() as usize).max(1);
-    let (u, v) = ((b - a) / n as f64, (c - a) / n as f64);
-    let sub_area = area / (n * n) as f64;
-    for i in 0..n {
-        for j in 0..n - i {
-            let o = a + u * i as f64 + v * j as f64;
-            out.push(o + (u + v) / 3.0, normal, sub_area, 0);
-            if i + j + 1 < n {
-                out.push(o + (u + v) * (2.0 / 3.0), normal, sub_area, 0);
-            }
-        }
-    }
+    subdivide_triangle(a, b, c, spacing, |centroid, count| out.push(centroid, normal, area / count, 0));
     out
 }
 

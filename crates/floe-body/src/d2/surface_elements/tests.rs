@@ -3,16 +3,6 @@
 
 use super::*;
 
-/// Relative errors `[(a), (b), (c)]` of a closed outline of area `v`: `|Σ s n| / Σ s`,
-/// `|Σ s x·n − 2V| / 2V` and `max |Σ s x ⊗ n − V I| / V`.
-fn errors(e: &SurfaceElements, v: f64) -> [f64; 3] {
-    let m = e.moment();
-    let a = e.vector_area().norm() / e.total_size();
-    let b = (m.trace() - 2.0 * v).abs() / (2.0 * v);
-    let c = (m - Matrix::identity() * v).abs().max() / v;
-    [a, b, c]
-}
-
 fn body(shape: Shape) -> BodyShape {
     BodyShape::new(shape).unwrap()
 }
@@ -55,7 +45,7 @@ fn closed_outlines_integrate_linear_fields_exactly() {
         let v = b.unit_mass_properties().unwrap().volume;
         for k in DIVISORS {
             let e = b.surface_elements(b.characteristic_size() / k).unwrap();
-            let err = errors(&e, v);
+            let err = e.identity_errors(v);
             assert!(err.iter().all(|&x| x < 1e-12), "{name}, size/{k}: (a), (b), (c) = {err:?}");
             // The buoyancy in P = −ρ g z: Σ s z n = V e_z (the second row of the moment).
             let buoyancy: Vector = e.position.iter().zip(&e.normal).zip(&e.size).map(|((x, n), s)| n * x.y * *s).sum();
@@ -183,7 +173,7 @@ fn report() {
         let (mut lo_all, mut hi_all) = (f64::MAX, 0.0f64);
         for k in DIVISORS {
             let e = b.surface_elements(size / k).unwrap();
-            let err = errors(&e, v);
+            let err = e.identity_errors(v);
             (0..3).for_each(|i| worst[i] = worst[i].max(err[i]));
             e.size.iter().for_each(|x| (lo_all, hi_all) = (lo_all.min(x * k / size), hi_all.max(x * k / size)));
         }

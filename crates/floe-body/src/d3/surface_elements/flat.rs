@@ -4,8 +4,8 @@
 //! On a plane `n` is constant and `x ⊗ n` is linear in `x`, so pieces that tile the face, each
 //! with its exact area at its exact centroid, integrate both exactly.
 
-use super::super::math::Vector;
-use super::revolved::pieces;
+use super::super::element_set::pieces;
+use super::super::math::{subdivide_triangle, Vector};
 use super::SurfaceElements;
 use std::cmp::Reverse;
 use std::collections::BinaryHeap;
@@ -188,17 +188,5 @@ pub(super) fn triangle(out: &mut SurfaceElements, a: Vector, b: Vector, c: Vecto
         return;
     }
     let normal = normal / (2.0 * area);
-    let longest = (b - a).norm().max((c - b).norm()).max((a - c).norm());
-    let n = ((longest / spacing).ceil() as usize).max(1);
-    let (u, v) = ((b - a) / n as f64, (c - a) / n as f64);
-    let sub_area = area / (n * n) as f64;
-    for i in 0..n {
-        for j in 0..n - i {
-            let o = a + u * i as f64 + v * j as f64;
-            out.push(o + (u + v) / 3.0, normal, sub_area);
-            if i + j + 1 < n {
-                out.push(o + (u + v) * (2.0 / 3.0), normal, sub_area);
-            }
-        }
-    }
+    subdivide_triangle(a, b, c, spacing, |centroid, count| out.push(centroid, normal, area / count));
 }

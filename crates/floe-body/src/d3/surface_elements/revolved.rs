@@ -15,14 +15,10 @@
 //! every other entry of `∫ n dA` and `∫ x ⊗ n dA` has a factor `cos φ`, `sin φ` or `cos φ sin φ`
 //! and vanishes on the band and on the ring alike.
 
+use super::super::element_set::pieces;
 use super::super::math::Vector;
 use super::SurfaceElements;
 use std::f64::consts::{FRAC_PI_2, PI};
-
-/// How many pieces of about `spacing` a length `length` is cut into (at least one).
-pub(super) fn pieces(length: f64, spacing: f64) -> usize {
-    ((length / spacing).round() as usize).max(1)
-}
 
 /// The flat disc `ρ ≤ radius` at height `z`, normal `+z` (`up`) or `−z`.
 ///

@@ -3,16 +3,6 @@
 
 use super::*;
 
-/// Relative errors `[(a), (b), (c)]` of a closed surface of volume `v`: `|Σ s n| / Σ s`,
-/// `|Σ s x·n − 3V| / 3V` and `max |Σ s x ⊗ n − V I| / V`.
-fn errors(e: &SurfaceElements, v: f64) -> [f64; 3] {
-    let m = e.moment();
-    let a = e.vector_area().norm() / e.total_size();
-    let b = (m.trace() - 3.0 * v).abs() / (3.0 * v);
-    let c = (m - Matrix::identity() * v).abs().max() / v;
-    [a, b, c]
-}
-
 fn body(shape: Shape) -> BodyShape {
     BodyShape::new(shape).unwrap()
 }
@@ -86,7 +76,7 @@ fn closed_surfaces_integrate_linear_fields_exactly() {
         let tol = if flat { 1e-12 } else { 1e-9 };
         for k in DIVISORS {
             let e = b.surface_elements(b.characteristic_size() / k).unwrap();
-            let err = errors(&e, v);
+            let err = e.identity_errors(v);
             assert!(err[0] < 1e-12 && err[1] < tol && err[2] < tol, "{name}, size/{k}: (a), (b), (c) = {err:?}");
             for _ in 0..3 {
                 let d = Vector::new(rng.next() - 0.5, rng.next() - 0.5, rng.next() - 0.5).normalize();
@@ -209,7 +199,7 @@ fn curved_shapes_of_any_proportions_stay_exact() {
         // At most about 10⁵ elements, to keep the test quick.
         let s = (b.characteristic_size() / (1.0 + 29.0 * rng.next())).max((area / 1e5).sqrt());
         let e = b.surface_elements(s).unwrap();
-        let err = errors(&e, v);
+        let err = e.identity_errors(v);
         assert!(err[0] < 1e-12 && err[1] < 1e-9 && err[2] < 1e-9, "{shape:?}, s = {s}: {err:?}");
         assert!((e.total_size() / area - 1.0).abs() < 1e-11, "{shape:?}, s = {s}: area {} vs {area}", e.total_size());
         let low_side = matches!(shape, Shape::Capsule { half_height, .. } if 2.0 * half_height < s / 3.0);
@@ -242,7 +232,7 @@ fn meshes_follow_the_fluid_convention_and_half_spaces_are_errors() {
     let cube = body(Shape::Cuboid { half_extents: Vector::new(0.5, 0.3, 0.2) });
     let (v, t) = cube.surface_mesh(3, 1.0);
     let mesh = body(Shape::TriMesh { vertices: v, indices: t });
-    let err = errors(&mesh.surface_elements(0.05).unwrap(), 0.24);
+    let err = mesh.surface_elements(0.05).unwrap().identity_errors(0.24);
     assert!(err.iter().all(|&x| x < 1e-12), "{err:?}");
     let err = body(Shape::HalfSpace { normal: Vector::z() }).surface_elements(0.1).unwrap_err();
     assert!(err.contains("wall"), "{err}");
@@ -261,7 +251,7 @@ fn report() {
         let (mut lo_all, mut hi_all) = (f64::MAX, 0.0f64);
         for k in DIVISORS {
             let e = b.surface_elements(size / k).unwrap();
-            let err = errors(&e, v);
+            let err = e.identity_errors(v);
             (0..3).for_each(|i| worst[i] = worst[i].max(err[i]));
             e.size
                 .iter()
