@@ -5,7 +5,6 @@ mode, bad input, and the ``--vtk`` hook. Scenes are tiny."""
 from __future__ import annotations
 
 import csv
-import importlib.util
 import math
 import subprocess
 import sys
@@ -157,13 +156,15 @@ def test_floe_help_lists_the_commands():
     assert done.returncode == 2 and "demo, run" in done.stderr
 
 
-@pytest.mark.skipif(importlib.util.find_spec("floe.output") is not None,
-                    reason="floe.output exists: --vtk is tested with it")
-def test_floe_run_vtk_without_floe_output_says_so(tmp_path):
+def test_floe_run_vtk_without_floe_output_says_so(tmp_path, monkeypatch, capsys):
+    """A broken install without floe.output (simulated: importing it fails) gives status 2 and
+    a message naming what is missing, before anything runs."""
     path = tmp_path / "tank.toml"
     fluid_scene().to_toml(path)
-    done = floe_cli("run", path, "--until", 0.001, "--vtk", "--out", tmp_path / "out")
-    assert done.returncode == 2 and "--vtk needs floe.output.VtkSeries" in done.stderr
+    monkeypatch.setitem(sys.modules, "floe.output", None)
+    status = runner.main([str(path), "--until", "0.001", "--vtk", "--out", str(tmp_path / "out"), "--quiet"])
+    assert status == 2 and "--vtk needs floe.output.VtkSeries" in capsys.readouterr().err
+    assert not (tmp_path / "out").exists()
 
 
 def test_the_vtk_hook_writes_a_frame_at_every_output(tmp_path, monkeypatch):

@@ -416,7 +416,7 @@ pub fn resolve_impulses(
             body.state.angular_velocity = v.angular;
         }
     }
-    correct_positions(bodies, points, dt, settings);
+    correct_positions(bodies, &mut members, points, dt, settings);
     report
 }
 
@@ -496,17 +496,28 @@ fn gauss_seidel_sweep(
 /// The pseudo velocities are discarded, so no energy is added; because the correction turns
 /// bodies as well as shifting them, a body resting unevenly (a box on a box, a corner lower
 /// than the rest) is set level instead of being pushed along one normal and left to rock.
-fn correct_positions(bodies: &mut [RigidBody], points: &[ImpulsePoint], dt: f64, settings: &HardSettings) {
-    let mut members = Members::new(bodies.len());
+///
+/// `members` are those of the velocity solve (their responses still hold: no body has moved);
+/// bodies that only overlap join them.
+fn correct_positions(
+    bodies: &mut [RigidBody],
+    members: &mut Members,
+    points: &[ImpulsePoint],
+    dt: f64,
+    settings: &HardSettings,
+) {
+    if settings.correction_fraction == 0.0 {
+        return;
+    }
     let mut rows: Vec<NormalRow> = Vec::new();
     let mut blocks: Vec<Block> = Vec::new();
     for p in points {
         let overlap = -p.contact.distance - settings.slop * p.size;
-        if overlap <= 0.0 || settings.correction_fraction == 0.0 {
+        if overlap <= 0.0 {
             continue;
         }
         let (a, b) = (members.slot(bodies, p.a), members.slot(bodies, p.b));
-        let mut row = NormalRow::new(bodies, &members, (a, b), &p.contact);
+        let mut row = NormalRow::new(bodies, members, (a, b), &p.contact);
         if !row.effective_mass.is_finite() {
             continue;
         }
@@ -535,9 +546,11 @@ fn correct_positions(bodies: &mut [RigidBody], points: &[ImpulsePoint], dt: f64,
             break;
         }
     }
+    let still = Velocity { linear: Vector::zeros(), angular: AngularVector::default() };
     for (&i, v) in members.body.iter().zip(&pseudo) {
         let body = &mut bodies[i as usize];
-        if body.is_dynamic() {
+        // Members of the velocity solve that no overlap moved stay exactly where they are.
+        if body.is_dynamic() && (v.linear != still.linear || v.angular != still.angular) {
             body.state.com += v.linear * dt;
             body.state.rotation = integrate_rotation(&body.state.rotation, &v.angular, dt);
         }
