@@ -27,6 +27,21 @@ def tank_with_body(polygon, depth=1.0, n_depth=40):
     return scene.build()
 
 
+def late_body_load(sim, centre, duration=1.0):
+    """Runs to `duration` and returns the horizontal and vertical force on wall 1 (the body)
+    and its moment about `centre`, averaged over the second half of the run."""
+    samples = []
+
+    def record(s):
+        forces, moments = s.wall_loads(centre)
+        samples.append((s.time, *forces[1], moments[1, 0]))
+
+    sim.run(duration, output_interval=0.02, callback=record)
+    r = np.array(samples)
+    late = r[:, 0] > 0.5 * duration
+    return r[late, 1].mean(), r[late, 2].mean(), r[late, 3].mean()
+
+
 @pytest.mark.parametrize(
     "centre_z, half, submerged_fraction",
     [(0.5, 0.15, 1.0),   # a fully submerged square
@@ -40,20 +55,46 @@ def test_force_on_a_fixed_box_is_the_buoyancy(centre_z, half, submerged_fraction
     sim = tank_with_body(box)
     volume = (2 * half) ** 2 * submerged_fraction
     buoyancy = 1000.0 * G * volume
-    samples = []
+    fx, fz, moment = late_body_load(sim, centre)
+    print(f"box at z = {centre_z}: Fz / (ρ g V) = {fz / buoyancy:.4f}")
+    assert abs(fz / buoyancy - 1.0) < 0.005
+    assert abs(fx) < 1e-6 * buoyancy
+    assert abs(moment) < 1e-6 * buoyancy * half
 
-    def record(s):
-        forces, moments = s.wall_loads(centre)
-        samples.append((s.time, *forces[1], moments[1, 0]))
 
-    sim.run(1.0, output_interval=0.02, callback=record)
-    r = np.array(samples)
-    late = r[:, 0] > 0.5
-    fz = r[late, 2].mean() / buoyancy
-    print(f"box at z = {centre_z}: Fz / (ρ g V) = {fz:.4f}")
-    assert abs(fz - 1.0) < 0.005
-    assert abs(r[late, 1].mean()) < 1e-6 * buoyancy
-    assert abs(r[late, 3].mean()) < 1e-6 * buoyancy * half
+def test_force_on_a_fixed_disc_is_the_buoyancy():
+    """A disc of radius 0.15 m (a polygon of elements at spacing ≈ Δx) held at mid-depth in a
+    1 m tank at H/40: vertical force = ρ0 g V within 0.5% (V the polygon's area; measured
+    0.9998), averaged over the second half of 1 s. The fluid is cut out so that the volume it
+    leaves free equals the body's: lattice points outside the disc are kept (those within Δx/2
+    of it pushed out to Δx/2), since the force follows that free volume (a plain Δx/2 clearance
+    leaves 10% more free than the disc at H/40, and the force read 1.05)."""
+    n_depth = 40
+    dx = 1.0 / n_depth
+    radius = 0.15
+    centre = np.array([0.5, 0.5])
+    m = int(round(2 * np.pi * radius / dx))
+    theta = np.linspace(0.0, 2 * np.pi, m, endpoint=False)
+    polygon = centre + radius * np.stack([np.cos(theta), np.sin(theta)], axis=1)
+    volume = 0.5 * m * radius**2 * np.sin(2 * np.pi / m)
+    scene = floe.Scene(2, dx)
+    scene.add_box_walls([0.0, 0.0], [1.0, 1.3])
+    scene.add_polyline_wall(polygon, closed=True, flip=True, name="body")
+    axis = np.arange(0.5 * dx, 1.0, dx)
+    grid = np.stack(np.meshgrid(axis, axis, indexing="ij"), axis=-1).reshape(-1, 2)
+    points = grid[np.linalg.norm(grid - centre, axis=1) >= radius]
+    r = np.linalg.norm(points - centre, axis=1)
+    near = r < radius + 0.5 * dx
+    points[near] = centre + (points[near] - centre) * ((radius + 0.5 * dx) / r[near])[:, None]
+    scene.add_fluid(points)
+    sim = scene.build()
+    free = 1.0 - sim.n_particles * dx**2
+    assert abs(free / volume - 1.0) < 0.01
+    buoyancy = 1000.0 * G * volume
+    fx, fz, _ = late_body_load(sim, centre)
+    print(f"disc, H/{n_depth}: free volume / V = {free / volume:.4f}, Fz / (ρ g V) = {fz / buoyancy:.4f}")
+    assert abs(fz / buoyancy - 1.0) < 0.005
+    assert abs(fx) < 1e-3 * buoyancy
 
 
 def test_jet_at_10_m_per_s_does_not_cross_a_wall():

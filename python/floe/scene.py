@@ -16,7 +16,7 @@ LIMITERS = {"minmod", "van_leer"}
 GRADIENTS = {"renormalised", "plain"}
 RIEMANN = {"linearised", "exact"}
 TRANSPORT = {"lagrangian", "eulerian"}
-WALLS = {"consistent", "conservative"}
+WALLS = {"consistent", "fraction", "conservative"}
 
 
 class Scene(SceneFileMixin):
@@ -41,11 +41,14 @@ class Scene(SceneFileMixin):
     wall_reconstruction : how far (fraction of the particle–element distance) a particle's state
         is extrapolated for the wall Riemann problem at second order (default 0.5: half-way).
     walls : ``"consistent"`` (default: semi-analytical walls with the kernel fraction γ, after
-        Ferrand et al. 2013, so still water stays still) or ``"conservative"`` (METHOD-NOTES §5–6
-        as written: exactly conservative, but water next to walls never comes to rest).
-    gamma_floor : smallest γ the consistent walls divide by (default 0.6).
+        Ferrand et al. 2013, and a renormalised pressure force next to walls that is exact for
+        hydrostatic pressure, so still water stays still), ``"fraction"`` (the same walls with
+        the division by γ only: water near walls creeps) or ``"conservative"`` (METHOD-NOTES
+        §5–6 as written: exactly conservative, but water next to walls never comes to rest).
+    gamma_floor : smallest γ the semi-analytical walls divide by (default 0.6).
     wall_contact : coefficient α of the contact pressure α·ρ0·c0²·max(0, 1 − d/0.2h)² that keeps
-        particles off walls in impacts (never acts in still water); 0 switches it off.
+        particles off walls in impacts (never acts in still water; default 0.05); 0 switches it
+        off.
     domain : (lower, upper) bounds outside which a particle stops the run; default: the walls'
         bounding box grown by 4h (no bounds when there are no walls).
     """
@@ -70,7 +73,7 @@ class Scene(SceneFileMixin):
         threads: int = 0,
         domain=None,
         wall_reconstruction: float = 0.5,
-        wall_contact: float = 0.02,
+        wall_contact: float = 0.05,
         walls: str = "consistent",
         gamma_floor: float = 0.6,
     ):

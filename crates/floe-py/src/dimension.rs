@@ -56,7 +56,7 @@ macro_rules! dimension_bindings {
 
                 /// Sets every option at once (strings for the choices; `c0 = None` is automatic).
                 #[allow(clippy::too_many_arguments)]
-                #[pyo3(signature = (*, h_factor, kernel, c0, rho0, gamma, order, limiter, gradient, riemann, cfl, gravity, threads, domain, wall_reconstruction = 0.5, wall_contact = 0.02, walls = "consistent", gamma_floor = 0.6))]
+                #[pyo3(signature = (*, h_factor, kernel, c0, rho0, gamma, order, limiter, gradient, riemann, cfl, gravity, threads, domain, wall_reconstruction = 0.5, wall_contact = 0.05, walls = "consistent", gamma_floor = 0.6))]
                 fn configure(
                     &mut self,
                     h_factor: f64,
@@ -117,8 +117,9 @@ macro_rules! dimension_bindings {
                     c.wall_contact = wall_contact;
                     c.walls = match walls {
                         "consistent" => WallTreatment::Consistent,
+                        "fraction" => WallTreatment::Fraction,
                         "conservative" => WallTreatment::Conservative,
-                        w => return Err(PyValueError::new_err(format!("walls must be 'consistent' or 'conservative', got {w:?}"))),
+                        w => return Err(PyValueError::new_err(format!("walls must be 'consistent', 'fraction' or 'conservative', got {w:?}"))),
                     };
                     c.gamma_floor = gamma_floor;
                     b.c0 = c0;

@@ -49,12 +49,23 @@ pub enum RiemannKind {
 /// How walls and body surfaces act on the fluid.
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
 pub enum WallTreatment {
-    /// Semi-analytical walls (Ferrand et al. 2013, METHOD-NOTES §11): each particle's fluid
-    /// fraction γ_a = 1 − Σ_k μ_ak and wall gradients G_ak are integrated over the elements;
-    /// momentum and volume right-hand sides are divided by max(γ_a, floor), with G_ak in place
-    /// of `s_k W_ak n_k`; the walls are charged with exactly minus the non-gravity force the
-    /// fluid receives near them (default).
+    /// Semi-analytical walls consistent at zeroth and first order (default): each particle's
+    /// fluid fraction γ_a = 1 − Σ_k μ_ak and wall gradients G_ak are integrated over the elements
+    /// (Ferrand et al. 2013, METHOD-NOTES §11) as in [`WallTreatment::Fraction`]; in addition, a
+    /// particle with walls but no free surface in its support takes its pressure force in
+    /// difference form renormalised by `M_a⁻¹` and scaled to the bulk lattice moment,
+    /// `−ω_a λ M_a⁻¹ Σ_b ω_b 2 (P*_ab − P_a) ∇_a W_ab`, which is exact (to the bulk's factor λ)
+    /// for linear pressure fields next to walls, in corners and along side walls, and its walls
+    /// add only the part of their star pressure that departs from the particle's extrapolated
+    /// state (the partial Riemann response and the contact pressure). The walls are charged with
+    /// exactly minus the non-gravity force the fluid receives near them, so fluid plus walls
+    /// conserve momentum to round-off.
     Consistent,
+    /// Semi-analytical walls with the fluid fraction only: momentum and volume right-hand sides
+    /// divided by max(γ_a, floor), with G_ak in place of `s_k W_ak n_k` (the default before the
+    /// renormalised pressure force; zeroth-order mismatch and a curved discrete equilibrium
+    /// near walls remain).
+    Fraction,
     /// The scheme of METHOD-NOTES §5–6 as written: exactly conservative pair and wall terms,
     /// but a zeroth-order kernel mismatch next to walls that keeps still water moving.
     Conservative,
@@ -104,7 +115,10 @@ pub struct FluidConfig {
     /// Coefficient α of the near-wall contact pressure `α ρ0 c0² max(0, 1 − d/(0.2h))²` added
     /// to the wall star pressure when a particle comes within d < 0.2h of an element's plane
     /// (METHOD-NOTES §11, second prototype, item 3). It never acts in still water (d ≥ Δx/2)
-    /// and stops near misses in impacts and splashes; 0 switches it off.
+    /// and stops near misses in impacts and splashes; 0 switches it off. Default 0.05 (§11 had
+    /// 0.02): the consistent walls' renormalised particles no longer feel the zeroth-order
+    /// mismatch that also pushed them off walls, and at 0.02 one particle of the 3D dam break
+    /// (H/10, K = 0.5) ran 6% Δx through a side wall late in the sloshing; none at 0.05.
     pub wall_contact: f64,
     /// Wall treatment.
     pub walls: WallTreatment,
@@ -131,7 +145,7 @@ impl FluidConfig {
             riemann: RiemannKind::Linearised,
             cfl: 0.5,
             wall_reconstruction: 0.5,
-            wall_contact: 0.02,
+            wall_contact: 0.05,
             walls: WallTreatment::Consistent,
             gamma_floor: 0.6,
         }

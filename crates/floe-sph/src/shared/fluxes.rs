@@ -47,6 +47,8 @@ pub struct PairFlux {
     pub momentum: Vector,
     /// The kernel gradient ∇_i W_ij.
     pub grad: Vector,
+    /// `2 ω_i ω_j P*`: the pressure part of `momentum` is `−pressure ∇_i W_ij`.
+    pub pressure: f64,
 }
 
 #[inline]
@@ -113,7 +115,7 @@ impl FluxContext<'_> {
         let u_star = e * star.u + tangential;
         let coef = 2.0 * self.particles.volume[i] * self.particles.volume[j];
         let flux_n = star.rho * (star.u - s) * e_grad;
-        Some(PairFlux { mass: -coef * flux_n, momentum: -(u_star * flux_n + grad * star.p) * coef, grad })
+        Some(PairFlux { mass: -coef * flux_n, momentum: -(u_star * flux_n + grad * star.p) * coef, grad, pressure: coef * star.p })
     }
 
     /// State of particle a reconstructed towards the point `target` (second order: along its
@@ -143,7 +145,21 @@ impl FluxContext<'_> {
     /// contact pressure is added (see `FluidConfig::wall_contact`).
     #[inline]
     pub fn wall_star_pressure(&self, a: usize, k: usize, elements: &Elements) -> f64 {
+        self.wall_pressures(a, k, elements).0
+    }
+
+    /// The wall star pressure of [`FluxContext::wall_star_pressure`] and the pressure of a's
+    /// state extrapolated towards the element, `P(ρ_a + ∇ρ_a·d)`: the star pressure a wall
+    /// moving with the fluid would return.
+    #[inline]
+    pub fn wall_pressures(&self, a: usize, k: usize, elements: &Elements) -> (f64, f64) {
         let (rho, u) = self.extrapolate(a, &elements.position[k]);
+        let p_static = self.eos.pressure(rho);
+        (self.wall_star_pressure_of(a, k, elements, rho, &u), p_static)
+    }
+
+    #[inline]
+    fn wall_star_pressure_of(&self, a: usize, k: usize, elements: &Elements, rho: f64, u: &Vector) -> f64 {
         let normal = elements.facing_normal(k, &self.particles.position[a]);
         let e = -normal;
         let un = u.dot(&e);

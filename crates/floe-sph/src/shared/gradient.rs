@@ -21,6 +21,13 @@ pub struct Gradients {
     pub density: Vec<Vector>,
     /// Velocity gradients.
     pub velocity: Vec<Matrix>,
+    /// `M_a⁻¹` of the renormalised gradient, or `None` where `M_a` is singular.
+    pub inverse: Vec<Option<Matrix>>,
+    /// `Σ_b ω_b ∇_a W_ab`, the kernel-gradient sum (zero in the bulk, ≈ −∇γ next to walls).
+    pub kernel_sum: Vec<Vector>,
+    /// `Σ_b ω_b W_ab` over the neighbours and the particle itself: the particles' estimate of
+    /// the fluid fraction of a's support (below the walls' γ_a next to a free surface).
+    pub kernel_fraction: Vec<f64>,
 }
 
 impl Gradients {
@@ -40,30 +47,42 @@ impl Gradients {
         let n = position.len();
         self.density.resize(n, Vector::zeros());
         self.velocity.resize(n, Matrix::zeros());
+        self.inverse.resize(n, None);
+        self.kernel_sum.resize(n, Vector::zeros());
+        self.kernel_fraction.resize(n, 0.0);
         self.density
             .par_iter_mut()
             .zip(self.velocity.par_iter_mut())
+            .zip(self.inverse.par_iter_mut().zip(self.kernel_sum.par_iter_mut()))
+            .zip(self.kernel_fraction.par_iter_mut())
             .enumerate()
             .with_min_len(256)
-            .for_each(|(a, (grad_rho, grad_u))| {
+            .for_each(|(a, (((grad_rho, grad_u), (inverse, kernel_sum)), fraction))| {
                 let xa = position[a];
                 let mut m = Matrix::zeros();
                 let mut g_rho = Vector::zeros();
                 let mut s_u = Matrix::zeros();
+                let mut sum = Vector::zeros();
+                let mut value_sum = kernel.value(0.0) * volume[a];
                 for &b in pairs.of(a) {
                     let b = b as usize;
                     let dx = position[b] - xa;
                     let grad = kernel.gradient(&(-dx)) * volume[b];
                     m += grad * dx.transpose();
+                    sum += grad;
+                    value_sum += kernel.value(dx.norm()) * volume[b];
                     g_rho += grad * (rho[b] - rho[a]);
                     s_u += (u[b] - u[a]) * grad.transpose();
                 }
+                *kernel_sum = sum;
+                *fraction = value_sum;
+                *inverse = try_inverse(&m, MIN_RENORMALISATION_DET);
                 match kind {
                     GradientKind::Plain => {
                         *grad_rho = g_rho;
                         *grad_u = s_u;
                     }
-                    GradientKind::Renormalised => match try_inverse(&m, MIN_RENORMALISATION_DET) {
+                    GradientKind::Renormalised => match *inverse {
                         Some(inv) => {
                             *grad_rho = inv * g_rho;
                             *grad_u = s_u * inv.transpose();

@@ -6,7 +6,7 @@ use super::elements::Elements;
 use super::fluxes::FluxContext;
 use super::gradient::Gradients;
 use super::kernel::Kernel;
-use super::math::Vector;
+use super::math::{Matrix, Vector};
 use super::neighbours::{split_by_offsets, NeighbourList, PairNumbering};
 use super::particles::{Derivatives, Particles};
 use super::primitives::Primitives;
@@ -14,6 +14,20 @@ use super::wall_fraction::{wall_gradient, wall_terms};
 use crate::config::{FluidConfig, Order, WallTreatment};
 use crate::eos::Tait;
 use rayon::prelude::*;
+
+/// Excess of the walls' fluid fraction γ_a over the particles' `Σ_b ω_b W_ab` (normalised by
+/// its lattice value) from which a particle counts as next to a free surface and keeps the
+/// conservative pressure force; the renormalised force is blended in over
+/// [`FREE_SURFACE_BLEND`] below it. On a regular lattice a particle next to walls only has
+/// gaps of −0.05 to 0 (row, edge and corner particles, 2D and 3D) and one in the first row
+/// under a free surface +0.09 to +0.2.
+const FREE_SURFACE_GAP: f64 = 0.06;
+/// Neighbours closer than this many Δx pass their free-surface flag on (so a particle whose
+/// nearest neighbour is a free-surface particle, as in a two-particle sheet running along a
+/// wall, keeps the conservative force).
+const NEAREST_NEIGHBOUR_REACH: f64 = 1.2;
+/// Width of the blend below [`FREE_SURFACE_GAP`].
+const FREE_SURFACE_BLEND: f64 = 0.04;
 
 /// Per-stage quantities the time step needs (METHOD-NOTES §7).
 #[derive(Clone, Copy, Debug, Default)]
@@ -44,8 +58,13 @@ pub struct FluidSolver {
     pub grads: Gradients,
     /// Fluid fraction γ_a of every particle's kernel support (1 with the conservative walls).
     pub gamma: Vec<f64>,
-    /// Σ_b of the pair momentum fluxes of every particle in the last right-hand side.
-    pair_force: Vec<Vector>,
+    /// Per particle, the part of its non-gravity momentum rate that is neither its
+    /// antisymmetric pair fluxes nor its direct wall terms (the division by γ̂, the
+    /// renormalisation): charged to its walls in proportion to |G_ak|.
+    wall_excess: Vec<Vector>,
+    /// Per particle, `c_a` with `Σ_k G_ak (G_ak·c_a)` the part of its excess that lies in the
+    /// span of its wall normals (the rest stays in `wall_excess`).
+    wall_share: Vec<Vector>,
     /// Σ_k |G_ak| of every particle in the last right-hand side.
     wall_weight: Vec<f64>,
     /// Per pair (numbered by [`PairNumbering`]): mass flux, momentum flux and
@@ -53,9 +72,83 @@ pub struct FluidSolver {
     pair_mass: Vec<f64>,
     pair_momentum: Vec<Vector>,
     pair_divergence: Vec<f64>,
+    /// Per pair, `2 ω_a ω_b P*` (the pressure part of the momentum flux over `−∇_a W_ab`).
+    pair_pressure: Vec<f64>,
     /// Wall factor (G_ak or s_k W_ak n_k) of every (particle, element) slot of the wall list,
     /// from [`FluidSolver::prepare`].
     wall_factors: Vec<Vector>,
+    /// Bulk kernel sums of the regular lattice.
+    lattice: LatticeSums,
+    /// Weight of the renormalised pressure force of every particle (consistent walls).
+    blend: Vec<f64>,
+}
+
+/// Kernel sums over the regular lattice of spacing Δx, the bulk values the near-wall
+/// corrections are scaled to.
+#[derive(Clone, Copy, Debug)]
+struct LatticeSums {
+    /// `(1/DIM) tr Σ_b ω_b ∇_a W_ab ⊗ (x_b − x_a)`: the factor by which the bulk's
+    /// conservative pressure force under-reads a linear gradient (0.974 in 2D, 0.979 in 3D at
+    /// h = 1.3 Δx with Wendland).
+    moment: f64,
+    /// `Σ_b ω_b W_ab` with the particle itself (1.010 at h = 1.3 Δx).
+    shepard: f64,
+}
+
+/// The [`LatticeSums`] of `kernel` on the square (cubic) lattice of spacing `dx`.
+fn lattice_sums(kernel: &Kernel, dx: f64) -> LatticeSums {
+    let reach = (kernel.support / dx).ceil() as i64;
+    let volume = dx.powi(super::math::DIM as i32);
+    let mut total = 0.0;
+    let mut shepard = 0.0;
+    let mut index = [-reach; super::math::DIM];
+    loop {
+        let mut d = Vector::zeros();
+        for i in 0..super::math::DIM {
+            d[i] = index[i] as f64 * dx;
+        }
+        let r = d.norm();
+        if r < kernel.support {
+            shepard += kernel.value(r) * volume;
+            if r > 0.0 {
+                total += kernel.gradient(&(-d)).dot(&d) * volume;
+            }
+        }
+        let mut axis = 0;
+        loop {
+            if axis == super::math::DIM {
+                return LatticeSums { moment: total / super::math::DIM as f64, shepard };
+            }
+            index[axis] += 1;
+            if index[axis] <= reach {
+                break;
+            }
+            index[axis] = -reach;
+            axis += 1;
+        }
+    }
+}
+
+/// Splits a particle's wall excess `e` into `c` with `A c` its part in the span of the wall
+/// normals, `A = Σ_k G_ak ⊗ G_ak`, and the rest `e − A c`: element k then takes `G_ak (G_ak·c)`,
+/// a load along its own normal, so a particle next to a floor and a side wall puts its weight
+/// on the floor and only its horizontal excess on the side wall. (Pseudo-inverse of A by its
+/// eigenvectors, ignoring directions with eigenvalues under 1e-9 of the largest.)
+fn split_along_normals(normals: &Matrix, excess: &Vector) -> (Vector, Vector) {
+    if excess.norm_squared() == 0.0 || normals.norm_squared() == 0.0 {
+        return (Vector::zeros(), *excess);
+    }
+    let eigen = normals.symmetric_eigen();
+    let largest = eigen.eigenvalues.max();
+    let mut c = Vector::zeros();
+    for i in 0..super::math::DIM {
+        let value = eigen.eigenvalues[i];
+        if value > 1e-9 * largest {
+            let v: Vector = eigen.eigenvectors.column(i).into_owned();
+            c += v * (v.dot(excess) / value);
+        }
+    }
+    (c, excess - normals * c)
 }
 
 /// Offsets 0, 1, …, n: one slot per item (to split per-particle arrays like the lists).
@@ -76,7 +169,10 @@ impl FluidSolver {
     pub fn new(config: FluidConfig, gravity: Vector) -> Self {
         let kernel = Kernel::new(config.kernel, config.h());
         let eos = Tait::new(config.rho0, config.c0, config.gamma);
+        let lattice = lattice_sums(&kernel, config.dx);
         Self {
+            lattice,
+            blend: Vec::new(),
             config,
             kernel,
             eos,
@@ -84,11 +180,13 @@ impl FluidSolver {
             prims: Primitives::default(),
             grads: Gradients::default(),
             gamma: Vec::new(),
-            pair_force: Vec::new(),
+            wall_excess: Vec::new(),
+            wall_share: Vec::new(),
             wall_weight: Vec::new(),
             pair_mass: Vec::new(),
             pair_momentum: Vec::new(),
             pair_divergence: Vec::new(),
+            pair_pressure: Vec::new(),
             wall_factors: Vec::new(),
         }
     }
@@ -98,7 +196,7 @@ impl FluidSolver {
     pub fn prepare(&mut self, particles: &Particles, pairs: &NeighbourList, elements: &Elements, wall_pairs: &NeighbourList) {
         profile_scope!("prepare");
         self.prims.compute(particles, &self.eos);
-        if self.config.order == Order::Second {
+        if self.config.order == Order::Second || self.config.walls == WallTreatment::Consistent {
             self.grads.compute(
                 self.config.gradient,
                 &self.kernel,
@@ -115,7 +213,7 @@ impl FluidSolver {
         factors.resize(wall_pairs.total(), Vector::zeros());
         {
             let this = &*self;
-            let consistent = this.config.walls == WallTreatment::Consistent;
+            let consistent = this.config.walls != WallTreatment::Conservative;
             split_by_offsets(&mut factors, wall_pairs.offsets())
                 .into_par_iter()
                 .zip(split_by_offsets(&mut gamma, &unit_offsets(particles.len())))
@@ -144,6 +242,34 @@ impl FluidSolver {
         }
         self.wall_factors = factors;
         self.gamma = gamma;
+        if self.config.walls == WallTreatment::Consistent {
+            self.interior_blend(&particles.position, pairs);
+        }
+    }
+
+    /// The weight of the renormalised pressure force of every particle: 1 where neither the
+    /// particle nor any neighbour has a free surface in its support, 0 where one has, blended
+    /// in between ([`FREE_SURFACE_GAP`], [`FREE_SURFACE_BLEND`]). A free surface counts where
+    /// `γ_a` exceeds the particles' lattice-normalised `Σ_b ω_b W_ab`.
+    fn interior_blend(&mut self, positions: &[Vector], pairs: &NeighbourList) {
+        let reach_sq = (NEAREST_NEIGHBOUR_REACH * self.config.dx).powi(2);
+        let own: Vec<f64> = (0..self.gamma.len())
+            .into_par_iter()
+            .map(|a| {
+                let gap = self.gamma[a] - self.grads.kernel_fraction[a] / self.lattice.shepard;
+                ((FREE_SURFACE_GAP - gap) / FREE_SURFACE_BLEND).clamp(0.0, 1.0)
+            })
+            .collect();
+        let mut blend = std::mem::take(&mut self.blend);
+        blend.resize(own.len(), 0.0);
+        blend.par_iter_mut().enumerate().for_each(|(a, out)| {
+            let xa = positions[a];
+            *out = pairs.of(a).iter().fold(own[a], |m, &b| {
+                let b = b as usize;
+                if (positions[b] - xa).norm_squared() < reach_sq { m.min(own[b]) } else { m }
+            });
+        });
+        self.blend = blend;
     }
 
     fn context<'a>(&'a self, particles: &'a Particles) -> FluxContext<'a> {
@@ -169,8 +295,52 @@ impl FluidSolver {
         let n = elements.facing_normal(k, xa);
         let (p, n, s) = (&elements.position[k], &n, elements.size[k]);
         match self.config.walls {
-            WallTreatment::Consistent => wall_gradient(&self.kernel, xa, p, n, s),
+            WallTreatment::Fraction | WallTreatment::Consistent => wall_gradient(&self.kernel, xa, p, n, s),
             WallTreatment::Conservative => n * (s * self.kernel.value((xa - p).norm())),
+        }
+    }
+
+    /// The pressure part `−Σ_b 2 ω_a ω_b P*_ab ∇_a W_ab` of particle a's pair momentum rate,
+    /// from the per-pair `2 ω_a ω_b P*` of the last pass.
+    fn pair_pressure_force(&self, a: usize, particles: &Particles, pairs: &NeighbourList, numbering: &PairNumbering, pair_pressure: &[f64]) -> Vector {
+        let xa = particles.position[a];
+        let base = pairs.start(a);
+        let first_upper = numbering.first_upper[a] as usize;
+        let first_pair = numbering.first_pair[a] as usize;
+        let mut force = Vector::zeros();
+        for (slot, &b) in pairs.of(a).iter().enumerate() {
+            let q = if slot < first_upper { numbering.lower_pair[base + slot] as usize } else { first_pair + slot - first_upper };
+            let c = pair_pressure[q];
+            if c != 0.0 {
+                force -= self.kernel.gradient(&(xa - particles.position[b as usize])) * c;
+            }
+        }
+        force
+    }
+
+    /// `M_a⁻¹` and the weight β_a > 0 when particle a's pressure force is taken in renormalised
+    /// difference form (consistent walls, some wall in reach, no free surface near, `M_a`
+    /// regular), else `None`. `wall_weight` is `Σ_k |G_ak|` (zero: no wall in reach).
+    #[inline]
+    fn renormalised_inverse(&self, a: usize, wall_weight: f64) -> Option<(Matrix, f64)> {
+        if self.config.walls != WallTreatment::Consistent || wall_weight == 0.0 {
+            return None;
+        }
+        let blend = self.blend[a];
+        if blend == 0.0 {
+            return None;
+        }
+        self.grads.inverse[a].map(|m| (m, blend))
+    }
+
+    /// The wall star pressure of particle a and element k and, with the consistent walls,
+    /// a's extrapolated pressure (else 0).
+    #[inline]
+    fn wall_pressures(&self, ctx: &FluxContext, a: usize, k: usize, elements: &Elements) -> (f64, f64) {
+        if self.config.walls == WallTreatment::Consistent {
+            ctx.wall_pressures(a, k, elements)
+        } else {
+            (ctx.wall_star_pressure(a, k, elements), 0.0)
         }
     }
 
@@ -189,6 +359,14 @@ impl FluidSolver {
     ///               + ω_a Σ_k 2 P*_ak G_ak] + m_a g`,
     ///
     /// with `G_ak = s_k W_ak n_k` and γ̂ = 1 for the conservative walls (eq. 3.70 exactly).
+    /// With the consistent walls a particle a with walls in reach and no free surface near
+    /// (weight β_a, see [`FREE_SURFACE_GAP`]) takes instead
+    /// `d(mu)_a/dt = β_a λ M_a⁻¹ D_a + (1 − β_a) F_a/γ̂_a
+    ///               + 1/γ̂_a ω_a Σ_k 2 (P*_ak − β_a P(ρ_a + ∇ρ_a·d_ak)) G_ak + m_a g`,
+    /// with `F_a` the pair sum above, `D_a = F_a + 2 ω_a P_a Σ_b ω_b ∇_a W_ab` its difference
+    /// form (zero for uniform pressure), `M_a = Σ_b ω_b ∇_a W_ab ⊗ (x_b − x_a)` and λ the bulk
+    /// lattice moment: for a linear pressure field the pressure force is then `−λ ω_a ∇P`
+    /// next to walls as in the bulk, so hydrostatic water has a discrete rest state.
     /// Each pair flux is computed once, with the lower index as the left state, and added to
     /// one particle and subtracted from the other, so the two receive bit-for-bit opposite
     /// fluxes: away from walls mass and momentum are conserved to round-off, and the result
@@ -208,17 +386,21 @@ impl FluidSolver {
         out.volume.resize(n, 0.0);
         out.mass.resize(n, 0.0);
         out.momentum.resize(n, Vector::zeros());
-        let mut pair_force = std::mem::take(&mut self.pair_force);
+        let mut wall_excess = std::mem::take(&mut self.wall_excess);
+        let mut wall_share = std::mem::take(&mut self.wall_share);
         let mut wall_weight = std::mem::take(&mut self.wall_weight);
         let mut pair_mass = std::mem::take(&mut self.pair_mass);
         let mut pair_momentum = std::mem::take(&mut self.pair_momentum);
         let mut pair_divergence = std::mem::take(&mut self.pair_divergence);
-        pair_force.resize(n, Vector::zeros());
+        let mut pair_pressure = std::mem::take(&mut self.pair_pressure);
+        wall_excess.resize(n, Vector::zeros());
+        wall_share.resize(n, Vector::zeros());
         wall_weight.resize(n, 0.0);
         let np = numbering.pairs();
         pair_mass.resize(np, 0.0);
         pair_momentum.resize(np, Vector::zeros());
         pair_divergence.resize(np, 0.0);
+        pair_pressure.resize(np, 0.0);
         let interacting: usize;
         {
             let this = &*self;
@@ -230,7 +412,8 @@ impl FluidSolver {
                 .into_par_iter()
                 .zip(split_by_offsets(&mut pair_momentum, offsets))
                 .zip(split_by_offsets(&mut pair_divergence, offsets))
-                .map(|(((start, end, mass), (_, _, momentum)), (_, _, divergence))| {
+                .zip(split_by_offsets(&mut pair_pressure, offsets))
+                .map(|((((start, end, mass), (_, _, momentum)), (_, _, divergence)), (_, _, pressure))| {
                     let mut k = 0;
                     let mut count = 0;
                     for a in start..end {
@@ -243,11 +426,13 @@ impl FluidSolver {
                                     mass[k] = flux.mass;
                                     momentum[k] = flux.momentum;
                                     divergence[k] = (prims.transport[b] - prims.transport[a]).dot(&flux.grad);
+                                    pressure[k] = flux.pressure;
                                 }
                                 None => {
                                     mass[k] = 0.0;
                                     momentum[k] = Vector::zeros();
                                     divergence[k] = 0.0;
+                                    pressure[k] = 0.0;
                                 }
                             }
                             k += 1;
@@ -263,16 +448,18 @@ impl FluidSolver {
             let prims = &this.prims;
             let g = this.gravity;
             let (pair_mass, pair_momentum, pair_divergence) = (&pair_mass, &pair_momentum, &pair_divergence);
+            let pair_pressure = &pair_pressure;
             // Pass 2: every particle gathers its pairs (+ as the lower index, − as the upper)
             // and its walls.
             out.position
                 .par_iter_mut()
                 .zip(out.volume.par_iter_mut())
                 .zip(out.mass.par_iter_mut().zip(out.momentum.par_iter_mut()))
-                .zip(pair_force.par_iter_mut().zip(wall_weight.par_iter_mut()))
+                .zip(wall_excess.par_iter_mut().zip(wall_weight.par_iter_mut()))
+                .zip(wall_share.par_iter_mut())
                 .enumerate()
                 .with_min_len(128)
-                .for_each(|(a, (((dx, dvol), (dm, dmom)), (pf, ww)))| {
+                .for_each(|(a, ((((dx, dvol), (dm, dmom)), (pf, ww)), share))| {
                     
                     let u0a = prims.transport[a];
                     let mut mass = 0.0;
@@ -298,6 +485,8 @@ impl FluidSolver {
                     let mut wall_momentum = Vector::zeros();
                     let mut weight = 0.0;
                     let wall_base = wall_pairs.start(a);
+                    let mut wall_static = Vector::zeros();
+                    let mut normals = Matrix::zeros();
                     for (slot, &k) in wall_pairs.of(a).iter().enumerate() {
                         let k = k as usize;
                         let factor = this.wall_factors[wall_base + slot];
@@ -306,24 +495,41 @@ impl FluidSolver {
                             continue;
                         }
                         weight += size;
-                        let p_star = ctx.wall_star_pressure(a, k, elements);
+                        normals += factor * factor.transpose();
+                        let (p_star, p_static) = this.wall_pressures(&ctx, a, k, elements);
                         wall_momentum += factor * (2.0 * particles.volume[a] * p_star);
+                        wall_static += factor * (2.0 * particles.volume[a] * p_static);
                         div -= (elements.velocity[k] - u0a).dot(&factor);
                     }
                     let inv = this.inverse_fraction(a);
                     *dx = u0a;
                     *dvol = particles.volume[a] * div * inv;
                     *dm = mass;
-                    *dmom = (momentum + wall_momentum) * inv + g * particles.mass[a];
-                    *pf = momentum;
+                    let force = match this.renormalised_inverse(a, weight) {
+                        Some((m_inv, blend)) => {
+                            let pressure = this.pair_pressure_force(a, particles, pairs, numbering, pair_pressure);
+                            let difference = pressure + this.grads.kernel_sum[a] * (2.0 * particles.volume[a] * prims.pressure[a]);
+                            let renormalised = m_inv * difference * this.lattice.moment;
+                            wall_momentum -= wall_static * blend;
+                            renormalised * blend + (momentum - pressure * blend) * inv + wall_momentum * inv
+                        }
+                        None => (momentum + wall_momentum) * inv,
+                    };
+                    *dmom = force + g * particles.mass[a];
+                    let excess = force - wall_momentum * inv - momentum;
+                    let (along_normals, rest) = split_along_normals(&normals, &excess);
+                    *share = along_normals;
+                    *pf = rest;
                     *ww = weight;
                 });
         }
-        self.pair_force = pair_force;
+        self.wall_excess = wall_excess;
+        self.wall_share = wall_share;
         self.wall_weight = wall_weight;
         self.pair_mass = pair_mass;
         self.pair_momentum = pair_momentum;
         self.pair_divergence = pair_divergence;
+        self.pair_pressure = pair_pressure;
         let prims = &self.prims;
         let max_signal_speed = max_with_index(
             prims
@@ -340,9 +546,10 @@ impl FluidSolver {
     /// The momentum rate
     /// `L_k` each element gives the fluid, from the last [`FluidSolver::rhs`] of this state, so
     /// that `Σ_k L_k` equals the total non-gravity force on the fluid to round-off (the force
-    /// on the wall is `−L_k`). Particle a contributes `(2 ω_a P*_ak G_ak)/γ̂_a` and, with the
-    /// consistent walls, the part of its pair force that the division by γ̂_a adds,
-    /// `(1/γ̂_a − 1) Σ_b F_ab`, shared among its elements in proportion to |G_ak|.
+    /// on the wall is `−L_k`). Particle a contributes its direct wall term
+    /// `2 ω_a (P*_ak − β_a P_ext,ak) G_ak/γ̂_a` and, with the semi-analytical walls, the part of its
+    /// rate that is not its antisymmetric pair sum or a direct wall term (what the division by
+    /// γ̂_a and the renormalisation add), shared among its elements in proportion to |G_ak|.
     /// `element_pairs` lists the particles within reach of each element.
     pub fn element_loads(&self, particles: &Particles, elements: &Elements, element_pairs: &NeighbourList) -> Vec<Vector> {
         let ctx = self.context(particles);
@@ -359,10 +566,15 @@ impl FluidSolver {
                         continue;
                     }
                     let inv = self.inverse_fraction(a);
-                    let p_star = ctx.wall_star_pressure(a, k, elements);
-                    load += factor * (2.0 * particles.volume[a] * p_star * inv);
-                    if inv != 1.0 && self.wall_weight[a] > 0.0 {
-                        load += self.pair_force[a] * ((inv - 1.0) * size / self.wall_weight[a]);
+                    let (p_star, p_static) = self.wall_pressures(&ctx, a, k, elements);
+                    let p_wall = match self.renormalised_inverse(a, self.wall_weight[a]) {
+                        Some((_, blend)) => p_star - p_static * blend,
+                        None => p_star,
+                    };
+                    load += factor * (2.0 * particles.volume[a] * p_wall * inv);
+                    if self.wall_weight[a] > 0.0 {
+                        load += factor * factor.dot(&self.wall_share[a]);
+                        load += self.wall_excess[a] * (size / self.wall_weight[a]);
                     }
                 }
                 load
