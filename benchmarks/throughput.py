@@ -19,7 +19,7 @@ the rows with the machine's description.
     python benchmarks/throughput.py                 # full sizes, 1 and 2 threads, orders 1, 2
     python benchmarks/throughput.py --quick         # small sizes, a few steps (smoke test)
     python benchmarks/throughput.py --threads 2 --orders 2 --steps 20 --json out.json
-    python benchmarks/throughput.py --cases 2d,3d,tank2d,tank3d --walls consistent,conservative \
+    python benchmarks/throughput.py --cases 2d,3d,tank2d,tank3d --walls consistent,fraction,conservative \
         --orders 2 --threads 2
 """
 
@@ -160,8 +160,8 @@ def main(argv: list[str] | None = None) -> int:
         p.error("--threads must be positive")
 
     walls = [w.strip() for w in args.walls.split(",") if w.strip()]
-    if any(w not in ("consistent", "conservative") for w in walls):
-        p.error("--walls must be consistent and/or conservative")
+    if any(w not in ("consistent", "fraction", "conservative") for w in walls):
+        p.error("--walls must be among consistent, fraction, conservative")
     rows = []
     for case in cases:
         for wall in walls:
