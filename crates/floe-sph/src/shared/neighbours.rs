@@ -286,6 +286,18 @@ impl PairNumbering {
         Self { first_upper, first_pair, lower_pair }
     }
 
+    /// The number of the pair in slot `slot` of particle a's list, and whether a is its lower
+    /// index (the pair's flux then counts + for a, else −).
+    #[inline]
+    pub fn pair_of(&self, list: &NeighbourList, a: usize, slot: usize) -> (usize, bool) {
+        let first_upper = self.first_upper[a] as usize;
+        if slot < first_upper {
+            (self.lower_pair[list.start(a) + slot] as usize, false)
+        } else {
+            (self.first_pair[a] as usize + slot - first_upper, true)
+        }
+    }
+
     /// Number of pairs.
     pub fn pairs(&self) -> usize {
         *self.first_pair.last().unwrap_or(&0) as usize

@@ -60,7 +60,8 @@ pub struct FluidSolver {
     pub gamma: Vec<f64>,
     /// Per particle, the part of its non-gravity momentum rate that is neither its
     /// antisymmetric pair fluxes nor its direct wall terms (the division by γ̂, the
-    /// renormalisation): charged to its walls in proportion to |G_ak|.
+    /// renormalisation) and not in the span of its wall normals (`wall_share`): charged to its
+    /// walls in proportion to |G_ak|.
     wall_excess: Vec<Vector>,
     /// Per particle, `c_a` with `Σ_k G_ak (G_ak·c_a)` the part of its excess that lies in the
     /// span of its wall normals (the rest stays in `wall_excess`).
@@ -248,7 +249,8 @@ impl FluidSolver {
     }
 
     /// The weight of the renormalised pressure force of every particle: 1 where neither the
-    /// particle nor any neighbour has a free surface in its support, 0 where one has, blended
+    /// particle nor a nearest neighbour (closer than [`NEAREST_NEIGHBOUR_REACH`] Δx) has a free
+    /// surface in its support, 0 where one has, blended
     /// in between ([`FREE_SURFACE_GAP`], [`FREE_SURFACE_BLEND`]). A free surface counts where
     /// `γ_a` exceeds the particles' lattice-normalised `Σ_b ω_b W_ab`.
     fn interior_blend(&mut self, positions: &[Vector], pairs: &NeighbourList) {
@@ -304,13 +306,9 @@ impl FluidSolver {
     /// from the per-pair `2 ω_a ω_b P*` of the last pass.
     fn pair_pressure_force(&self, a: usize, particles: &Particles, pairs: &NeighbourList, numbering: &PairNumbering, pair_pressure: &[f64]) -> Vector {
         let xa = particles.position[a];
-        let base = pairs.start(a);
-        let first_upper = numbering.first_upper[a] as usize;
-        let first_pair = numbering.first_pair[a] as usize;
         let mut force = Vector::zeros();
         for (slot, &b) in pairs.of(a).iter().enumerate() {
-            let q = if slot < first_upper { numbering.lower_pair[base + slot] as usize } else { first_pair + slot - first_upper };
-            let c = pair_pressure[q];
+            let c = pair_pressure[numbering.pair_of(pairs, a, slot).0];
             if c != 0.0 {
                 force -= self.kernel.gradient(&(xa - particles.position[b as usize])) * c;
             }
@@ -320,10 +318,10 @@ impl FluidSolver {
 
     /// `M_a⁻¹` and the weight β_a > 0 when particle a's pressure force is taken in renormalised
     /// difference form (consistent walls, some wall in reach, no free surface near, `M_a`
-    /// regular), else `None`. `wall_weight` is `Σ_k |G_ak|` (zero: no wall in reach).
+    /// regular), else `None`; the caller also requires a wall term (Σ_k |G_ak| > 0).
     #[inline]
-    fn renormalised_inverse(&self, a: usize, wall_weight: f64) -> Option<(Matrix, f64)> {
-        if self.config.walls != WallTreatment::Consistent || wall_weight == 0.0 {
+    fn renormalised_inverse(&self, a: usize) -> Option<(Matrix, f64)> {
+        if self.config.walls != WallTreatment::Consistent {
             return None;
         }
         let blend = self.blend[a];
@@ -333,11 +331,11 @@ impl FluidSolver {
         self.grads.inverse[a].map(|m| (m, blend))
     }
 
-    /// The wall star pressure of particle a and element k and, with the consistent walls,
-    /// a's extrapolated pressure (else 0).
+    /// The wall star pressure of particle a and element k and, when a's pressure force is
+    /// renormalised (`renormalised`), a's extrapolated pressure (else 0).
     #[inline]
-    fn wall_pressures(&self, ctx: &FluxContext, a: usize, k: usize, elements: &Elements) -> (f64, f64) {
-        if self.config.walls == WallTreatment::Consistent {
+    fn wall_pressures(&self, ctx: &FluxContext, a: usize, k: usize, elements: &Elements, renormalised: bool) -> (f64, f64) {
+        if renormalised {
             ctx.wall_pressures(a, k, elements)
         } else {
             (ctx.wall_star_pressure(a, k, elements), 0.0)
@@ -465,28 +463,23 @@ impl FluidSolver {
                     let mut mass = 0.0;
                     let mut momentum = Vector::zeros();
                     let mut div = 0.0;
-                    let base = pairs.start(a);
-                    let first_upper = numbering.first_upper[a] as usize;
-                    let first_pair = numbering.first_pair[a] as usize;
                     for (slot, &b) in pairs.of(a).iter().enumerate() {
-                        let b = b as usize;
-                        if slot < first_upper {
-                            let q = numbering.lower_pair[base + slot] as usize;
-                            mass -= pair_mass[q];
-                            momentum -= pair_momentum[q];
-                            div += particles.volume[b] * pair_divergence[q];
-                        } else {
-                            let q = first_pair + slot - first_upper;
+                        let (q, lower) = numbering.pair_of(pairs, a, slot);
+                        if lower {
                             mass += pair_mass[q];
                             momentum += pair_momentum[q];
-                            div += particles.volume[b] * pair_divergence[q];
+                        } else {
+                            mass -= pair_mass[q];
+                            momentum -= pair_momentum[q];
                         }
+                        div += particles.volume[b as usize] * pair_divergence[q];
                     }
                     let mut wall_momentum = Vector::zeros();
                     let mut weight = 0.0;
                     let wall_base = wall_pairs.start(a);
                     let mut wall_static = Vector::zeros();
                     let mut normals = Matrix::zeros();
+                    let renormalised = this.renormalised_inverse(a);
                     for (slot, &k) in wall_pairs.of(a).iter().enumerate() {
                         let k = k as usize;
                         let factor = this.wall_factors[wall_base + slot];
@@ -496,7 +489,7 @@ impl FluidSolver {
                         }
                         weight += size;
                         normals += factor * factor.transpose();
-                        let (p_star, p_static) = this.wall_pressures(&ctx, a, k, elements);
+                        let (p_star, p_static) = this.wall_pressures(&ctx, a, k, elements, renormalised.is_some());
                         wall_momentum += factor * (2.0 * particles.volume[a] * p_star);
                         wall_static += factor * (2.0 * particles.volume[a] * p_static);
                         div -= (elements.velocity[k] - u0a).dot(&factor);
@@ -505,7 +498,7 @@ impl FluidSolver {
                     *dx = u0a;
                     *dvol = particles.volume[a] * div * inv;
                     *dm = mass;
-                    let force = match this.renormalised_inverse(a, weight) {
+                    let force = match renormalised.filter(|_| weight > 0.0) {
                         Some((m_inv, blend)) => {
                             let pressure = this.pair_pressure_force(a, particles, pairs, numbering, pair_pressure);
                             let difference = pressure + this.grads.kernel_sum[a] * (2.0 * particles.volume[a] * prims.pressure[a]);
@@ -566,16 +559,16 @@ impl FluidSolver {
                         continue;
                     }
                     let inv = self.inverse_fraction(a);
-                    let (p_star, p_static) = self.wall_pressures(&ctx, a, k, elements);
-                    let p_wall = match self.renormalised_inverse(a, self.wall_weight[a]) {
+                    // size > 0, so a's wall weight is positive.
+                    let renormalised = self.renormalised_inverse(a);
+                    let (p_star, p_static) = self.wall_pressures(&ctx, a, k, elements, renormalised.is_some());
+                    let p_wall = match renormalised {
                         Some((_, blend)) => p_star - p_static * blend,
                         None => p_star,
                     };
                     load += factor * (2.0 * particles.volume[a] * p_wall * inv);
-                    if self.wall_weight[a] > 0.0 {
-                        load += factor * factor.dot(&self.wall_share[a]);
-                        load += self.wall_excess[a] * (size / self.wall_weight[a]);
-                    }
+                    load += factor * factor.dot(&self.wall_share[a]);
+                    load += self.wall_excess[a] * (size / self.wall_weight[a]);
                 }
                 load
             })
