@@ -47,7 +47,7 @@ class Scene(SceneFileMixin):
         §5–6 as written: exactly conservative, but water next to walls never comes to rest).
     gamma_floor : smallest γ the semi-analytical walls divide by (default 0.6).
     wall_contact : coefficient α of the contact pressure α·ρ0·c0²·max(0, 1 − d/0.2h)² that keeps
-        particles off walls in impacts (never acts in still water; default 0.05); 0 switches it
+        particles off walls in impacts (never acts in still water; default 0.1); 0 switches it
         off.
     domain : (lower, upper) bounds outside which a particle stops the run; default: the walls'
         bounding box grown by 4h (no bounds when there are no walls).
@@ -73,7 +73,7 @@ class Scene(SceneFileMixin):
         threads: int = 0,
         domain=None,
         wall_reconstruction: float = 0.5,
-        wall_contact: float = 0.05,
+        wall_contact: float = 0.1,
         walls: str = "consistent",
         gamma_floor: float = 0.6,
     ):

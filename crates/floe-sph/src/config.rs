@@ -115,10 +115,11 @@ pub struct FluidConfig {
     /// Coefficient α of the near-wall contact pressure `α ρ0 c0² max(0, 1 − d/(0.2h))²` added
     /// to the wall star pressure when a particle comes within d < 0.2h of an element's plane
     /// (METHOD-NOTES §11, second prototype, item 3). It never acts in still water (d ≥ Δx/2)
-    /// and stops near misses in impacts and splashes; 0 switches it off. Default 0.05 (§11 had
+    /// and stops near misses in impacts and splashes; 0 switches it off. Default 0.1 (§11 had
     /// 0.02): the consistent walls' renormalised particles no longer feel the zeroth-order
-    /// mismatch that also pushed them off walls, and at 0.02 one particle of the 3D dam break
-    /// (H/10, K = 0.5) ran 6% Δx through a side wall late in the sloshing; none at 0.05.
+    /// mismatch that also pushed them off walls; in the 3D dam break (H/10, second order) one
+    /// particle ran 6% Δx through a side wall late in the sloshing at 0.02 (K = 0.5) and
+    /// 1.4% Δx at 0.05 (K = 0.3, slow particles renormalised next to a splash); none at 0.1.
     pub wall_contact: f64,
     /// Wall treatment.
     pub walls: WallTreatment,
@@ -145,7 +146,7 @@ impl FluidConfig {
             riemann: RiemannKind::Linearised,
             cfl: 0.5,
             wall_reconstruction: 0.5,
-            wall_contact: 0.05,
+            wall_contact: 0.1,
             walls: WallTreatment::Consistent,
             gamma_floor: 0.6,
         }

@@ -28,6 +28,17 @@ const FREE_SURFACE_GAP: f64 = 0.06;
 const NEAREST_NEIGHBOUR_REACH: f64 = 1.2;
 /// Width of the blend below [`FREE_SURFACE_GAP`].
 const FREE_SURFACE_BLEND: f64 = 0.04;
+/// Speed relative to its walls, over c0, from which a particle takes on all of its nearest
+/// neighbours' free-surface flag (a sheet running along a wall), blended in over the same
+/// width above it from [`SLOW_NEIGHBOUR_SHARE`]. Still water moves at under 1e-3 c0, the
+/// 10 m/s jet at 0.07 c0.
+const FAST_ALONG_WALL: f64 = 0.01;
+/// Share of its nearest neighbours' free-surface flag a slow particle takes. Measured on the
+/// hydrostatic tank (largest speed over √(gH), 2D H/20 and H/40 for 10 s, 3D H/10 for 2 s):
+/// 1 (the whole flag): 0.14%, 0.08%, 0.37% (3D at the vertical edges three rows under the
+/// surface); 0.5: 0.034%, 0.017%, 0.22%; 0.25: 0.046%, 0.028%, 0.14%; 0: 0.08%, 0.05%, 0.07%
+/// but in 2D the surface rises at the walls (0.13 Δx at H/20, 0.19 Δx at H/40 after 10 s).
+const SLOW_NEIGHBOUR_SHARE: f64 = 0.25;
 
 /// Per-stage quantities the time step needs (METHOD-NOTES §7).
 #[derive(Clone, Copy, Debug, Default)]
@@ -244,16 +255,19 @@ impl FluidSolver {
         self.wall_factors = factors;
         self.gamma = gamma;
         if self.config.walls == WallTreatment::Consistent {
-            self.interior_blend(&particles.position, pairs);
+            self.interior_blend(&particles.position, pairs, elements, wall_pairs);
         }
     }
 
-    /// The weight of the renormalised pressure force of every particle: 1 where neither the
-    /// particle nor a nearest neighbour (closer than [`NEAREST_NEIGHBOUR_REACH`] Δx) has a free
-    /// surface in its support, 0 where one has, blended
-    /// in between ([`FREE_SURFACE_GAP`], [`FREE_SURFACE_BLEND`]). A free surface counts where
-    /// `γ_a` exceeds the particles' lattice-normalised `Σ_b ω_b W_ab`.
-    fn interior_blend(&mut self, positions: &[Vector], pairs: &NeighbourList) {
+    /// The weight of the renormalised pressure force of every particle: 1 where the particle
+    /// has no free surface in its support, 0 where it has, blended in between
+    /// ([`FREE_SURFACE_GAP`], [`FREE_SURFACE_BLEND`]); a free surface counts where `γ_a`
+    /// exceeds the particles' lattice-normalised `Σ_b ω_b W_ab`. The weight then moves
+    /// towards the smallest own weight of the particle's nearest neighbours (closer than
+    /// [`NEAREST_NEIGHBOUR_REACH`] Δx), by [`SLOW_NEIGHBOUR_SHARE`] for a slow particle and
+    /// wholly for one moving fast along its walls ([`FAST_ALONG_WALL`]), so that a thin sheet
+    /// running along a wall keeps the conservative force throughout.
+    fn interior_blend(&mut self, positions: &[Vector], pairs: &NeighbourList, elements: &Elements, wall_pairs: &NeighbourList) {
         let reach_sq = (NEAREST_NEIGHBOUR_REACH * self.config.dx).powi(2);
         let own: Vec<f64> = (0..self.gamma.len())
             .into_par_iter()
@@ -264,12 +278,18 @@ impl FluidSolver {
             .collect();
         let mut blend = std::mem::take(&mut self.blend);
         blend.resize(own.len(), 0.0);
+        let slow = FAST_ALONG_WALL * self.config.c0;
         blend.par_iter_mut().enumerate().for_each(|(a, out)| {
+            let ua = self.prims.velocity[a];
+            let speed = wall_pairs.of(a).iter().fold(0.0_f64, |m, &k| m.max((ua - elements.velocity[k as usize]).norm()));
+            let fast = ((speed - slow) / slow).clamp(0.0, 1.0);
+            let share = SLOW_NEIGHBOUR_SHARE + (1.0 - SLOW_NEIGHBOUR_SHARE) * fast;
             let xa = positions[a];
-            *out = pairs.of(a).iter().fold(own[a], |m, &b| {
+            let nearest = pairs.of(a).iter().fold(own[a], |m, &b| {
                 let b = b as usize;
                 if (positions[b] - xa).norm_squared() < reach_sq { m.min(own[b]) } else { m }
             });
+            *out = own[a] + share * (nearest - own[a]);
         });
         self.blend = blend;
     }
