@@ -1,7 +1,7 @@
 //! A running simulation: state, neighbour lists, the TVD RK3 step (METHOD-NOTES §7) and the
 //! checks that stop a run that goes wrong while keeping the last good state.
 
-use super::math::{moment, AngularVector, Vector, DIM};
+use super::math::{moment, AngularVector, Matrix, Vector, DIM};
 use super::sph::elements::Elements;
 use super::sph::neighbours::{CellGrid, NeighbourList, PairNumbering};
 use super::sph::particles::{Derivatives, Particles};
@@ -457,9 +457,11 @@ impl Simulation {
         let state = 2.0 * v + 2.0 * 8.0 + 1.0 + 4.0; // x, mu, ω, m, transport, id
         let derivs = 2.0 * v + 16.0;
         let prims = 2.0 * v + 24.0;
-        let grads = v + (DIM * DIM * 8) as f64;
-        let wall_work = v + 16.0; // pair force, γ, Σ|G|
-        let per_pair = (16 + std::mem::size_of::<Vector>()) as f64; // stored pair fluxes
+        let matrix = (DIM * DIM * 8) as f64;
+        // ∇ρ, ∇u, M⁻¹ (optional), Σ ω∇W, Σ ωW
+        let grads = 2.0 * v + matrix + std::mem::size_of::<Option<Matrix>>() as f64 + 8.0;
+        let wall_work = 2.0 * v + 24.0; // wall excess and share, γ, Σ|G|, renormalisation weight
+        let per_pair = (24 + std::mem::size_of::<Vector>()) as f64; // stored pair fluxes
         let lists = (self.pairs.bytes() + self.numbering.bytes() + self.wall_pairs.bytes()) as f64 / n
             + per_pair * self.numbering.pairs() as f64 / n
             + v * self.wall_pairs.total() as f64 / n; // wall factors
