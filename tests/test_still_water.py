@@ -12,9 +12,9 @@ import pytest
 from conftest import G, outside_box, tank_scene
 
 
-def still_tank(dim, depth, n_depth, duration):
+def still_tank(dim, depth, n_depth, duration, width=None):
     """Relaxes and runs a tank of still water; returns the figures the issue checks."""
-    scene, upper = tank_scene(dim, depth, n_depth)
+    scene, upper = tank_scene(dim, depth, n_depth, width)
     sim = scene.build()
     sim.relax(0.5)
     dx = depth / n_depth
@@ -32,7 +32,7 @@ def still_tank(dim, depth, n_depth, duration):
         forces, _ = s.wall_loads()
         pressures = s.element_pressures()
         ep, en = s.element_positions, s.element_normals
-        away = np.all((ep[:, :-1] > 0.1 * depth) & (ep[:, :-1] < 0.9 * depth), axis=1)
+        away = np.all((ep[:, :-1] > 0.1 * upper[:-1]) & (ep[:, :-1] < 0.9 * upper[:-1]), axis=1)
         floor = (en[:, -1] > 0.9) & away
         rows.append((s.time, np.linalg.norm(s.velocities, axis=1).max() / np.sqrt(G * depth),
                      -forces[0, -1] / (s.total_mass() * G),
@@ -67,15 +67,23 @@ def test_still_tank_2d_two_resolutions():
     """1 m of water in a 1 m wide tank at H/20 and H/40, 10 s after the relaxation. Issue
     bounds: largest speed under 0.3% of √(gH) and falling with resolution; free surface flat
     within 0.1 Δx including at the walls; bottom pressure and wall force within 0.5%; bottom
-    row mass within 0.5%. Measured: speed 0.14% (H/20), surface 0.05 Δx, bottom mass 0.001%."""
+    row mass within 0.5%. Measured: speed 0.046% (H/20), 0.028% (H/40); surface 0.05 Δx;
+    bottom mass 0.004%. (At H/80 a mode grows after 3 s from the fourth column off a side wall,
+    low in the tank, so that resolution is not in the suite: see the README.)"""
     runs = [still_tank(2, 1.0, n, 10.0) for n in (20, 40)]
     for s in runs:
         check_still(s, max_speed=3e-3)
     assert runs[1]["max_speed"] < runs[0]["max_speed"]
 
 
-def test_still_tank_3d():
-    """A 0.5 m cube of water at H/10, 2 s after the relaxation. The issue's bounds hold for the
-    loads, the bottom row and the surface; the speed stays under 0.5% of √(gH) (measured 0.35%,
-    at the vertical edges three rows under the surface: above the issue's 0.3%)."""
-    check_still(still_tank(3, 0.5, 10, 2.0), max_speed=5e-3)
+@pytest.mark.slow
+def test_still_tank_3d_three_resolutions():
+    """A 0.5 m cube of water at H/8, H/10 and H/12, 10 s after the relaxation, with the issue's
+    bounds (as in 2D). Measured: largest speed 0.150%, 0.142%, 0.127% of √(gH) (in the first
+    second, at the vertical edges under the surface; 0.04% and less in the last second);
+    surface 0.07 Δx."""
+    runs = [still_tank(3, 0.5, n, 10.0) for n in (8, 10, 12)]
+    for s in runs:
+        check_still(s, max_speed=3e-3)
+    speeds = [s["max_speed"] for s in runs]
+    assert speeds[2] < speeds[1] < speeds[0]
