@@ -137,8 +137,9 @@ def tank_with_body_3d(shape, n_depth, submerged=True):
     return sim, centre, volume, free
 
 
-def late_body_load_3d(sim, centre, duration=1.0):
-    """Force and moment about `centre` on wall 1 (the body), averaged over the second half."""
+def late_body_load_3d(sim, centre, duration=0.6):
+    """Force and moment about `centre` on wall 1 (the body), averaged over the second half of
+    the run (0.6 s: 1 s changes the averages by 0.1%, e.g. the cube's 1.0024 to 1.0027)."""
     samples = []
 
     def record(s):
@@ -155,8 +156,8 @@ def late_body_load_3d(sim, centre, duration=1.0):
 @pytest.mark.parametrize("submerged", [True, False], ids=["submerged", "half"])
 def test_force_on_a_fixed_3d_box_is_the_buoyancy(submerged):
     """A cube of side 6 Δx at H/16 held fully submerged or with its centre on the free surface,
-    averaged over the second half of 1 s (no relaxation): vertical force = ρ0 g V within 0.5%
-    submerged (measured 1.0027) and within 2% half submerged (measured 1.0124: the issue's 0.5%
+    averaged over the second half of 0.6 s (no relaxation): vertical force = ρ0 g V within 0.5%
+    submerged (measured 1.0024) and within 2% half submerged (measured 1.0134: the issue's 0.5%
     is not reached there in 3D; in 2D it is, at H/40), horizontal force and moment about the
     centre negligible (the scene is symmetric)."""
     sim, centre, volume, free = tank_with_body_3d("box", 16, submerged)
@@ -171,9 +172,9 @@ def test_force_on_a_fixed_3d_box_is_the_buoyancy(submerged):
 @pytest.mark.slow
 def test_force_on_a_fixed_sphere_is_the_buoyancy():
     """A sphere of radius 0.1 m (3.2 Δx) at mid-depth at H/16, averaged over the second half of
-    1 s: vertical force = ρ0 g V within 1% (measured 0.9942, so 0.6% short: the issue's 0.5%
-    is not reached at this resolution), horizontal force under 2% (the centre is off the
-    lattice's symmetry by Δx/4; measured 1.4%)."""
+    0.6 s: vertical force = ρ0 g V within 1% (measured 0.9928; 0.9942 over 1 s, and 0.9944 at
+    H/20: the issue's 0.5% is not reached), horizontal force under 2% (the centre is off the
+    lattice's symmetry by Δx/4; measured 1.2%)."""
     sim, centre, volume, free = tank_with_body_3d("sphere", 16)
     assert abs(free / volume - 1.0) < 0.002
     buoyancy = 1000.0 * G * volume
