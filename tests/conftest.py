@@ -8,18 +8,16 @@ G = 9.81
 
 
 def tank_scene(dim, depth, n_depth, width=None, headroom=1.3, **options):
-    """A box tank of the given width (default: depth; one number, or one per horizontal axis)
-    filled with still water of `depth`, resolved by `n_depth` particles over the depth.
-    Returns (scene, tank upper corner)."""
+    """A box tank of the given width (default: depth) filled with still water of `depth`,
+    resolved by `n_depth` particles over the depth. Returns (scene, tank upper corner)."""
     import floe
 
     width = depth if width is None else width
-    widths = list(np.broadcast_to(np.asarray(width, dtype=float), (dim - 1,)))
     dx = depth / n_depth
     scene = floe.Scene(dim, dx, **options)
-    upper = widths + [headroom * depth]
+    upper = [width] * (dim - 1) + [headroom * depth]
     scene.add_box_walls([0.0] * dim, upper)
-    scene.fill_box([0.0] * dim, widths + [depth])
+    scene.fill_box([0.0] * dim, [width] * (dim - 1) + [depth])
     return scene, np.array(upper)
 
 

@@ -12,9 +12,9 @@ import pytest
 from conftest import G, outside_box, tank_scene
 
 
-def still_tank(dim, depth, n_depth, duration, width=None):
+def still_tank(dim, depth, n_depth, duration):
     """Relaxes and runs a tank of still water; returns the figures the issue checks."""
-    scene, upper = tank_scene(dim, depth, n_depth, width)
+    scene, upper = tank_scene(dim, depth, n_depth)
     sim = scene.build()
     sim.relax(0.5)
     dx = depth / n_depth
@@ -32,7 +32,7 @@ def still_tank(dim, depth, n_depth, duration, width=None):
         forces, _ = s.wall_loads()
         pressures = s.element_pressures()
         ep, en = s.element_positions, s.element_normals
-        away = np.all((ep[:, :-1] > 0.1 * upper[:-1]) & (ep[:, :-1] < 0.9 * upper[:-1]), axis=1)
+        away = np.all((ep[:, :-1] > 0.1 * depth) & (ep[:, :-1] < 0.9 * depth), axis=1)
         floor = (en[:, -1] > 0.9) & away
         rows.append((s.time, np.linalg.norm(s.velocities, axis=1).max() / np.sqrt(G * depth),
                      -forces[0, -1] / (s.total_mass() * G),
@@ -79,9 +79,9 @@ def test_still_tank_2d_two_resolutions():
 @pytest.mark.slow
 def test_still_tank_3d_three_resolutions():
     """A 0.5 m cube of water at H/8, H/10 and H/12, 10 s after the relaxation, with the issue's
-    bounds (as in 2D). Measured: largest speed 0.150%, 0.142%, 0.127% of √(gH) (in the first
-    second, at the vertical edges under the surface; 0.04% and less in the last second);
-    surface 0.07 Δx."""
+    bounds (as in 2D). Measured: largest speed 0.146%, 0.138%, 0.122% of √(gH) (in the first
+    second, at the vertical edges under the surface; 0.060%, 0.040%, 0.037% in the last
+    second); surface 0.087, 0.091, 0.094 Δx (close to the 0.1 Δx bound)."""
     runs = [still_tank(3, 0.5, n, 10.0) for n in (8, 10, 12)]
     for s in runs:
         check_still(s, max_speed=3e-3)
