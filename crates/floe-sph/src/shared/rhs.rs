@@ -515,6 +515,10 @@ impl FluidSolver {
                         div -= (elements.velocity[k] - u0a).dot(&factor);
                     }
                     let inv = this.inverse_fraction(a);
+                    // A particle none of whose elements has a wall term (they all lie beyond its
+                    // kernel, where the 3D cut fraction can keep a quadrature residue) has no
+                    // element to charge the division by γ̂ to: its momentum rate is not divided.
+                    let momentum_inv = if weight > 0.0 { inv } else { 1.0 };
                     *dx = u0a;
                     *dvol = particles.volume[a] * div * inv;
                     *dm = mass;
@@ -526,7 +530,7 @@ impl FluidSolver {
                             wall_momentum -= wall_static * blend;
                             renormalised * blend + (momentum - pressure * blend) * inv + wall_momentum * inv
                         }
-                        None => (momentum + wall_momentum) * inv,
+                        None => (momentum + wall_momentum) * momentum_inv,
                     };
                     *dmom = force + g * particles.mass[a];
                     let excess = force - wall_momentum * inv - momentum;
@@ -565,12 +569,26 @@ impl FluidSolver {
     /// γ̂_a and the renormalisation add), shared among its elements in proportion to |G_ak|.
     /// `element_pairs` lists the particles within reach of each element.
     pub fn element_loads(&self, particles: &Particles, elements: &Elements, element_pairs: &NeighbourList) -> Vec<Vector> {
+        self.element_loads_in(particles, elements, 0..elements.len(), element_pairs)
+    }
+
+    /// [`FluidSolver::element_loads`] of the elements in `range` only, with row i of
+    /// `element_pairs` listing the particles within reach of element `range.start + i`: the
+    /// cost of a body's loads is proportional to its elements.
+    pub fn element_loads_in(
+        &self,
+        particles: &Particles,
+        elements: &Elements,
+        range: std::ops::Range<usize>,
+        element_pairs: &NeighbourList,
+    ) -> Vec<Vector> {
         let ctx = self.context(particles);
-        (0..elements.len())
+        let first = range.start;
+        range
             .into_par_iter()
             .map(|k| {
                 let mut load = Vector::zeros();
-                for &a in element_pairs.of(k) {
+                for &a in element_pairs.of(k - first) {
                     let a = a as usize;
                     let xa = particles.position[a];
                     let factor = self.wall_factor(&xa, k, elements);
