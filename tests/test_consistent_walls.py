@@ -97,15 +97,12 @@ def test_force_on_a_fixed_disc_is_the_buoyancy():
     assert abs(fx) < 1e-3 * buoyancy
 
 
-def tank_with_body_3d(shape, n_depth, submerged=True):
-    """A 0.5 m cube of still water (tank 0.5 × 0.5 × 0.65 m) with a fixed body: a cube of side
-    6 Δx with its faces on lattice cell boundaries (so the fluid it displaces is exactly its
-    volume), at mid-depth or (``submerged=False``) with its centre on the free surface; or a
-    sphere of radius 0.1 m (a pyvista sphere of elements at spacing ≈ Δx) at mid-depth, the
-    fluid cut out as for the disc (lattice points outside kept, those within Δx/2 pushed out
-    radially), its centre moved off the lattice by (Δx/4, Δx/4, 0) where the lattice count of
-    the removed points matches the sphere's volume (0.07% at H/16; 1.4% at the cell corner).
-    Returns (simulation, centre, submerged volume, fluid-free volume)."""
+def tank_with_half_submerged_cube(n_depth):
+    """A 0.5 m cube of still water (tank 0.5 × 0.5 × 0.65 m) with a fixed cube of side 6 Δx,
+    a closed mesh wall, with its faces on lattice cell boundaries and its centre on the free
+    surface (so the fluid it displaces is exactly half its volume). Returns (simulation,
+    centre, submerged volume). The fully submerged cube and sphere are bodies in
+    test_bodies_in_fluid."""
     import pyvista as pv
 
     depth = 0.5
@@ -114,27 +111,12 @@ def tank_with_body_3d(shape, n_depth, submerged=True):
     scene.add_box_walls([0.0] * 3, [depth, depth, 1.3 * depth])
     axis = np.arange(0.5 * dx, depth, dx)
     grid = np.stack(np.meshgrid(axis, axis, axis, indexing="ij"), axis=-1).reshape(-1, 3)
-    if shape == "sphere":
-        radius = 0.1
-        centre = np.array([0.25 + 0.25 * dx, 0.25 + 0.25 * dx, 0.25])
-        m = max(16, int(round(2 * np.pi * radius / dx)))
-        surface = pv.Sphere(radius=radius, center=centre, theta_resolution=m, phi_resolution=m)
-        volume = surface.triangulate().volume
-        r = np.linalg.norm(grid - centre, axis=1)
-        points, r = grid[r >= radius], r[r >= radius]
-        near = r < radius + 0.5 * dx
-        points[near] = centre + (points[near] - centre) * ((radius + 0.5 * dx) / r[near])[:, None]
-    else:
-        half = 3 * dx
-        centre = np.array([0.25, 0.25, 0.25 if submerged else depth])
-        surface = pv.Cube(center=centre, x_length=2 * half, y_length=2 * half, z_length=2 * half)
-        volume = (2 * half) ** 3 * (1.0 if submerged else 0.5)
-        points = grid[np.abs(grid - centre).max(axis=1) >= half + 0.5 * dx - 1e-12]
+    half = 3 * dx
+    centre = np.array([0.25, 0.25, depth])
+    surface = pv.Cube(center=centre, x_length=2 * half, y_length=2 * half, z_length=2 * half)
     scene.add_mesh_wall(surface, fluid="outside", name="body")
-    scene.add_fluid(points)
-    sim = scene.build()
-    free = depth**3 - sim.n_particles * dx**3
-    return sim, centre, volume, free
+    scene.add_fluid(grid[np.abs(grid - centre).max(axis=1) >= half + 0.5 * dx - 1e-12])
+    return scene.build(), centre, 0.5 * (2 * half) ** 3
 
 
 def late_body_load_3d(sim, centre, duration=0.6):
@@ -153,36 +135,18 @@ def late_body_load_3d(sim, centre, duration=0.6):
 
 
 @pytest.mark.slow
-@pytest.mark.parametrize("submerged", [True, False], ids=["submerged", "half"])
-def test_force_on_a_fixed_3d_box_is_the_buoyancy(submerged):
-    """A cube of side 6 Δx at H/16 held fully submerged or with its centre on the free surface,
-    averaged over the second half of 0.6 s (no relaxation): vertical force = ρ0 g V within 0.5%
-    submerged (measured 1.0024) and within 2% half submerged (measured 1.0134: the issue's 0.5%
-    is not reached there in 3D; in 2D it is, at H/40), horizontal force and moment about the
-    centre negligible (the scene is symmetric)."""
-    sim, centre, volume, free = tank_with_body_3d("box", 16, submerged)
+def test_force_on_a_half_submerged_fixed_3d_box_is_the_buoyancy():
+    """A cube of side 6 Δx at H/16 held with its centre on the free surface, averaged over the
+    second half of 0.6 s (no relaxation): vertical force = ρ0 g V within 2% (measured 1.0134:
+    the issue's 0.5% is not reached here in 3D; in 2D it is, at H/40), horizontal force and
+    moment about the centre negligible (the scene is symmetric)."""
+    sim, centre, volume = tank_with_half_submerged_cube(16)
     buoyancy = 1000.0 * G * volume
     force, moment = late_body_load_3d(sim, centre)
-    print(f"3D box ({'submerged' if submerged else 'half'}), H/16: Fz / (ρ g V) = {force[2] / buoyancy:.4f}")
-    assert abs(force[2] / buoyancy - 1.0) < (0.005 if submerged else 0.02)
+    print(f"3D box (half), H/16: Fz / (ρ g V) = {force[2] / buoyancy:.4f}")
+    assert abs(force[2] / buoyancy - 1.0) < 0.02
     assert np.abs(force[:2]).max() < 1e-4 * buoyancy
     assert np.abs(moment).max() < 1e-4 * buoyancy * 0.1
-
-
-@pytest.mark.slow
-def test_force_on_a_fixed_sphere_is_the_buoyancy():
-    """A sphere of radius 0.1 m (3.2 Δx) at mid-depth at H/16, averaged over the second half of
-    0.6 s: vertical force = ρ0 g V within 1% (measured 0.9928; 0.9942 over 1 s, and 0.9944 at
-    H/20: the issue's 0.5% is not reached), horizontal force under 2% (the centre is off the
-    lattice's symmetry by Δx/4; measured 1.2%)."""
-    sim, centre, volume, free = tank_with_body_3d("sphere", 16)
-    assert abs(free / volume - 1.0) < 0.002
-    buoyancy = 1000.0 * G * volume
-    force, moment = late_body_load_3d(sim, centre)
-    print(f"sphere, H/16: free volume / V = {free / volume:.4f}, Fz / (ρ g V) = {force[2] / buoyancy:.4f}, "
-          f"Fx, Fy / (ρ g V) = {force[0] / buoyancy:.2e}, {force[1] / buoyancy:.2e}")
-    assert abs(force[2] / buoyancy - 1.0) < 0.01
-    assert np.abs(force[:2]).max() < 0.02 * buoyancy
 
 
 def test_jet_at_10_m_per_s_does_not_cross_a_wall():

@@ -17,6 +17,11 @@ BODY_STATE = ("positions", "origins", "velocities", "rotations", "angular_veloci
               "contact_forces", "contact_impulses")
 
 
+def body_calls() -> set[str]:
+    """The body builder methods a fluid scene shares with floe.BodyScene (tested on both)."""
+    return set(scenefile.builder_methods(floe.BodyScene)) - {"add_mesh_wall", "add_polyline_wall"}
+
+
 def constructor_options(cls) -> set[str]:
     """Names of a scene class's constructor arguments."""
     return set(inspect.signature(cls.__init__).parameters) - {"self"}
@@ -91,7 +96,7 @@ def test_every_3d_builder_call_round_trips(tmp_path):
     scene.add_mesh_wall(vertices, np.array([[0, 1, 2]]), fluid="both", name="sheet")
     scene.fill_mesh(pv.Sphere(radius=0.05, center=(0.08, 0.1, 0.06)))
     scene.fill_box([0.0, 0.0, 0.0], [0.04, 0.04, 0.04])
-    called = calls_in(scene) | {"add_wall_elements", "add_fluid"}  # covered by the 2D test
+    called = calls_in(scene) | {"add_wall_elements", "add_fluid"} | body_calls()  # covered elsewhere
     assert called == set(scenefile.builder_methods(floe.Scene)) - {"add_polyline_wall", "fill_polygon"}
     copy = round_trip(scene, tmp_path, floe.Scene)
     a, b = scene.build(), copy.build()
@@ -103,7 +108,7 @@ def test_every_3d_builder_call_round_trips(tmp_path):
 def test_every_fluid_builder_method_is_recorded():
     scene = floe.Scene(2, 0.01, threads=1)
     every_2d_call(scene)
-    expected = set(scenefile.builder_methods(floe.Scene)) - {"add_mesh_wall", "fill_mesh"}
+    expected = set(scenefile.builder_methods(floe.Scene)) - {"add_mesh_wall", "fill_mesh"} - body_calls()
     assert calls_in(scene) == expected
 
 
@@ -118,6 +123,26 @@ def test_a_scene_from_a_file_steps_bit_identically(tmp_path):
     assert a.step_count == b.step_count == 20 and a.time == b.time
     assert_same_state(a, b, FLUID_STATE)
     assert np.array_equal(a.wall_loads()[0], b.wall_loads()[0])
+
+
+def test_a_fluid_scene_with_bodies_round_trips_and_steps_bit_identically(tmp_path):
+    """Bodies in a fluid scene are recorded like the rest: the copy builds the same elements
+    and cut-out, and steps to the same fluid and body state."""
+    scene = floe.Scene(2, 0.02, threads=1)
+    scene.add_box_walls([0.0, 0.0], [0.6, 0.4])
+    scene.fill_box([0.0, 0.0], [0.6, 0.3])
+    ice = scene.add_material(restitution=0.2, friction=0.3)
+    scene.add_box([0.06, 0.04], [0.2, 0.28], density=917.0, material=ice, rotation=0.1)
+    scene.add_ball(0.04, [0.45, 0.12], motion="fixed", material=ice)
+    copy = round_trip(scene, tmp_path, floe.Scene)
+    assert copy._body_data() == scene._body_data()
+    a, b = scene.build(), copy.build()
+    assert np.array_equal(a.element_positions, b.element_positions)
+    a.steps(20)
+    b.steps(20)
+    assert_same_state(a, b, FLUID_STATE)
+    for key, value in a.bodies.items():
+        assert np.array_equal(value, b.bodies[key]), key
 
 
 def test_floats_round_trip_bit_for_bit(rng):

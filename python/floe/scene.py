@@ -8,6 +8,7 @@ import numpy as np
 
 from floe import _core
 from floe._checks import _floats, choice, count, point, positive, real, rows
+from floe.bodies import BodyBuilder
 from floe.scenefile import SceneFileMixin, recorded
 from floe.simulation import Simulation
 
@@ -17,11 +18,22 @@ GRADIENTS = {"renormalised", "plain"}
 RIEMANN = {"linearised", "exact"}
 TRANSPORT = {"lagrangian", "eulerian"}
 WALLS = {"consistent", "fraction", "conservative"}
+# The contact-solver settings (see floe.BodyScene); a fluid scene keeps their defaults.
+CONTACT_SETTINGS = ("restitution_threshold", "max_iterations", "tolerance", "correction_fraction", "slop",
+                    "max_correction", "correction_iterations", "skin", "steps_per_contact")
 
 
-class Scene(SceneFileMixin):
+class Scene(BodyBuilder, SceneFileMixin):
     """A 2D or 3D scene under construction; :meth:`to_toml` / :meth:`from_toml` write and read it
     as a scene file (see :mod:`floe.scenefile`).
+
+    Rigid bodies are added with the methods of :class:`floe.bodies.BodyBuilder` (``add_box``,
+    ``add_ball``, …, ``add_material``). Every body with a volume carries boundary elements at
+    spacing Δx (walls named ``body <i>`` that move with it, wall velocity v + ω × r); the
+    fluid inside it is removed when the scene is built and the fluid closer than Δx/2 to its
+    surface pushed out to Δx/2, so the volume the fluid leaves free is the body's. Free
+    bodies move under gravity, the hydraulic load on their elements and contacts, in the same
+    Runge–Kutta stages as the fluid; ``relax`` holds them where they are.
 
     Parameters
     ----------
@@ -118,6 +130,7 @@ class Scene(SceneFileMixin):
         cls = _core.Scene2D if dim == 2 else _core.Scene3D
         self._core = cls(self.dx)
         self._core.configure(**self.options)
+        self._init_bodies()
 
     # ----------------------------------------------------------------- walls
     @recorded
@@ -254,6 +267,9 @@ class Scene(SceneFileMixin):
 
     def build(self) -> Simulation:
         """Checks the whole scene (ValueError naming the problem) and returns the simulation."""
+        if self._bodies:
+            materials, pairs, bodies = self._body_data()
+            self._core.set_bodies(materials, pairs, bodies, dict.fromkeys(CONTACT_SETTINGS))
         return Simulation(self._core.build())
 
 

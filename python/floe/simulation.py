@@ -122,9 +122,13 @@ class Simulation(CheckpointMixin):
         duration = real("duration", duration, 0.0)
         self._core.relax(duration, tau)
 
-    def steps(self, n: int) -> None:
-        """Takes exactly ``n`` time steps."""
-        self._core.steps(count("n", n))
+    def steps(self, n: int, max_dt: float | None = None) -> None:
+        """Takes exactly ``n`` time steps, each at most ``max_dt`` [s] when given (to land on
+        a time while reading every step's loads)."""
+        if max_dt is None:
+            self._core.steps(count("n", n))
+        else:
+            self._core.steps(count("n", n), positive("max_dt", max_dt))
 
     # --------------------------------------------------------------- state
     time = property(lambda self: self._core.time, doc="Simulated time [s].")
@@ -150,6 +154,41 @@ class Simulation(CheckpointMixin):
     rhs_evaluations = property(lambda self: self._core.rhs_evaluations)
     pair_evaluations = property(lambda self: self._core.pair_evaluations)
     bytes_per_particle = property(lambda self: self._core.bytes_per_particle)
+
+    # --------------------------------------------------------------- bodies
+    n_bodies = property(lambda self: self._core.n_bodies, doc="Number of bodies (contact walls included).")
+
+    @property
+    def bodies(self) -> dict:
+        """The bodies' state as a dict of arrays, one row per body in the order they were added:
+        ``com``, ``origin``, ``velocity`` (n, dim) [m, m/s], ``rotation`` ((n,) angles [rad] in 2D,
+        (n, 4) quaternions [w, x, y, z] in 3D), ``angular_velocity`` ((n,) or (n, 3) [rad/s]),
+        ``mass`` [kg; kg/m in 2D], ``volume`` [m³; m² in 2D]."""
+        return self._core.body_state()
+
+    def body_loads(self) -> tuple[np.ndarray, np.ndarray]:
+        """Hydraulic force (n, dim) [N; N/m in 2D] and torque about the centre of mass ((n,) in
+        2D, (n, 3) in 3D) on every body in the current state (3.74, 4.9)."""
+        return self._core.body_loads()
+
+    def body_step_loads(self) -> tuple[np.ndarray, np.ndarray]:
+        """Hydraulic force and torque on every moving-scene body averaged over the last step (the
+        Runge–Kutta weighted mean of its stage loads: Δt times it is the momentum the fluid gave
+        the body in that step); zeros before the first step or when no body moves."""
+        return self._core.body_step_loads()
+
+    def body_contact_loads(self) -> tuple[np.ndarray, np.ndarray]:
+        """Contact force and torque on every body over the last step."""
+        return self._core.body_contact_loads()
+
+    def body_elements(self, body: int) -> slice:
+        """The slice of the element arrays (``element_positions``, ``element_pressures()``, …)
+        that holds body ``body``'s elements (empty for a contact wall)."""
+        ranges = self._core.body_element_ranges()
+        if isinstance(body, bool) or not isinstance(body, int | np.integer) or not 0 <= body < len(ranges):
+            raise ValueError(f"body = {body!r} is not a body index (the scene has {len(ranges)} bodies)")
+        start, end = ranges[int(body)]
+        return slice(start, end)
 
     def total_mass(self) -> float:
         """Σ m."""

@@ -26,6 +26,8 @@ macro_rules! dimension_modules {
         pub mod mass;
         #[path = "../shared/motion.rs"]
         pub mod motion;
+        #[path = "../shared/point_query.rs"]
+        pub mod point_query;
         pub use bodies::BodySet;
         pub use body::{BodyState, Locks, RigidBody};
         pub use mass::MassProperties;

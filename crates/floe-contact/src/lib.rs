@@ -29,7 +29,7 @@ macro_rules! dimension_modules {
         pub mod solver;
         #[path = "../shared/solver_state.rs"]
         pub mod solver_state;
-        pub use solver::{ContactRecord, ContactSettings, ContactSolver};
+        pub use solver::{ContactRecord, ContactSettings, ContactSolver, STAGE_WEIGHTS};
         pub use solver_state::{ContactState, SoftPairState};
     };
 }

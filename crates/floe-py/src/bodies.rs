@@ -392,7 +392,7 @@ macro_rules! body_bindings {
                 Ok(set)
             }
 
-            fn contact_settings(s: &SettingsSpec) -> ContactSettings {
+            pub fn contact_settings(s: &SettingsSpec) -> ContactSettings {
                 let mut c = ContactSettings::default();
                 let hs = &mut c.hard;
                 if let Some(v) = s.max_iterations {
@@ -425,17 +425,49 @@ macro_rules! body_bindings {
                 c
             }
 
-            fn flat<'a>(vs: impl Iterator<Item = &'a Vector>) -> Vec<f64> {
+            pub fn flat<'a>(vs: impl Iterator<Item = &'a Vector>) -> Vec<f64> {
                 vs.flat_map(|v| v.iter().copied()).collect()
             }
 
             /// `(n,)` in 2D, `(n, 3)` in 3D.
-            fn angular_array<'py>(py: Python<'py>, values: Vec<f64>) -> PyResult<Bound<'py, PyAny>> {
+            pub fn angular_array<'py>(py: Python<'py>, values: Vec<f64>) -> PyResult<Bound<'py, PyAny>> {
                 if ANGULAR_DIM == 1 {
                     Ok(PyArray1::from_vec(py, values).into_any())
                 } else {
                     Ok(to_array2(py, values, ANGULAR_DIM)?.into_any())
                 }
+            }
+
+            /// The state of `bodies` as a dict of arrays: `com`, `origin`, `velocity` (n, dim),
+            /// `rotation` (angles (n,) in 2D, quaternions (n, 4) in 3D), `angular_velocity`,
+            /// `mass`, `volume` (n,).
+            pub fn state_dict<'py>(py: Python<'py>, bodies: &[RigidBody]) -> PyResult<Bound<'py, pyo3::types::PyDict>> {
+                let d = pyo3::types::PyDict::new(py);
+                d.set_item("com", to_array2(py, flat(bodies.iter().map(|b| &b.state.com)), DIM)?)?;
+                let origins: Vec<Vector> = bodies.iter().map(|b| b.origin()).collect();
+                d.set_item("origin", to_array2(py, flat(origins.iter()), DIM)?)?;
+                d.set_item("velocity", to_array2(py, flat(bodies.iter().map(|b| &b.state.velocity)), DIM)?)?;
+                let r: Vec<f64> = bodies.iter().flat_map(|b| h::rotation_components(&b.state.rotation)).collect();
+                if h::ROTATION_LEN == 1 {
+                    d.set_item("rotation", PyArray1::from_vec(py, r))?;
+                } else {
+                    d.set_item("rotation", to_array2(py, r, h::ROTATION_LEN)?)?;
+                }
+                let w = bodies.iter().flat_map(|b| angular_components(&b.state.angular_velocity));
+                d.set_item("angular_velocity", angular_array(py, w.collect())?)?;
+                d.set_item("mass", PyArray1::from_vec(py, bodies.iter().map(|b| b.mass()).collect()))?;
+                d.set_item("volume", PyArray1::from_vec(py, bodies.iter().map(|b| b.mass_properties.volume).collect()))?;
+                Ok(d)
+            }
+
+            /// Forces (n, dim) and torques ((n,) in 2D, (n, 3) in 3D) of `loads`.
+            pub fn load_arrays<'py>(
+                py: Python<'py>,
+                loads: &[floe_step::$d::body::bodies::Load],
+            ) -> PyResult<(Bound<'py, PyArray2<f64>>, Bound<'py, PyAny>)> {
+                let f = to_array2(py, flat(loads.iter().map(|l| &l.force)), DIM)?;
+                let t = angular_array(py, loads.iter().flat_map(|l| angular_components(&l.torque)).collect())?;
+                Ok((f, t))
             }
 
             /// Rigid bodies and contacts without fluid (use `floe.BodySimulation`).

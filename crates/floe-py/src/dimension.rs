@@ -189,6 +189,23 @@ macro_rules! dimension_bindings {
                     self.builder()?.add_moving_fluid(&pts, vel.as_deref(), t).map_err(PyValueError::new_err)
                 }
 
+                /// Puts bodies in the scene (plain data checked by `floe.Scene`, see
+                /// `floe.bodies`); they take the scene's gravity.
+                fn set_bodies(
+                    &mut self,
+                    materials: Vec<crate::bodies::MaterialSpec>,
+                    pairs: Vec<crate::bodies::PairSpec>,
+                    bodies: Vec<crate::bodies::BodySpec>,
+                    settings: crate::bodies::SettingsSpec,
+                ) -> PyResult<()> {
+                    let b = self.builder()?;
+                    let gravity = b.gravity.as_slice().to_vec();
+                    let table = crate::bodies::material_table(&materials, &pairs).map_err(PyValueError::new_err)?;
+                    let set = crate::bodies::$d::body_set(&gravity, &bodies).map_err(PyValueError::new_err)?;
+                    b.set_bodies(set, table, crate::bodies::$d::contact_settings(&settings));
+                    Ok(())
+                }
+
                 /// Number of fluid particles added so far.
                 fn particle_count(&self) -> PyResult<usize> {
                     Ok(self.inner.as_ref().map_or(0, |b| b.particle_count()))
@@ -358,14 +375,18 @@ macro_rules! dimension_bindings {
                     let sim = &mut self.inner;
                     run_detached(py, |slice| sim.advance_to(t_end, Some(slice)))
                 }
-                /// Takes exactly `n` steps without the GIL.
-                fn steps(&mut self, py: Python<'_>, n: u64) -> PyResult<()> {
+                /// Takes exactly `n` steps, each of at most `max_dt` [s], without the GIL.
+                #[pyo3(signature = (n, max_dt = f64::INFINITY))]
+                fn steps(&mut self, py: Python<'_>, n: u64, max_dt: f64) -> PyResult<()> {
+                    if max_dt.is_nan() || max_dt <= 0.0 {
+                        return Err(PyValueError::new_err(format!("max_dt must be > 0, got {max_dt}")));
+                    }
                     let sim = &mut self.inner;
                     let mut left = n;
                     run_detached(py, |slice| {
                         let start = std::time::Instant::now();
                         while left > 0 {
-                            sim.step(f64::INFINITY)?;
+                            sim.step(max_dt)?;
                             left -= 1;
                             if start.elapsed() >= slice {
                                 break;
@@ -389,6 +410,11 @@ macro_rules! dimension_bindings {
                 /// Pressure on every element (3.73) for the current state.
                 /// The full evolving state (see `floe_step::Checkpoint`) as a dict of arrays.
                 fn checkpoint<'py>(&self, py: Python<'py>) -> PyResult<Bound<'py, pyo3::types::PyDict>> {
+                    if self.inner.coupling.as_ref().is_some_and(|c| c.moving) {
+                        return Err(PyValueError::new_err(
+                            "checkpoints do not hold body states yet: a scene with moving bodies cannot be checkpointed",
+                        ));
+                    }
                     let c = self.inner.checkpoint();
                     let d = pyo3::types::PyDict::new(py);
                     d.set_item("format", crate::checkpoint::FORMAT)?;
@@ -467,6 +493,38 @@ macro_rules! dimension_bindings {
                     let f: Vec<f64> = loads.iter().flat_map(|l| l.force.iter().copied().collect::<Vec<_>>()).collect();
                     let m: Vec<f64> = loads.iter().flat_map(|l| floe_math::$d::angular_components(&l.moment)).collect();
                     Ok((to_array2(py, f, DIM)?, to_array2(py, m, floe_math::$d::ANGULAR_DIM)?))
+                }
+                /// Number of bodies.
+                #[getter]
+                fn n_bodies(&self) -> usize {
+                    self.inner.coupling.as_ref().map_or(0, |c| c.bodies.len())
+                }
+                /// The bodies' state as a dict of arrays (see `floe.Simulation.bodies`).
+                fn body_state<'py>(&self, py: Python<'py>) -> PyResult<Bound<'py, pyo3::types::PyDict>> {
+                    let bodies = self.inner.coupling.as_ref().map_or(&[][..], |c| &c.bodies.bodies[..]);
+                    crate::bodies::$d::state_dict(py, bodies)
+                }
+                /// Hydraulic force and torque (about the centre of mass) on every body in the
+                /// current state.
+                fn body_loads<'py>(&mut self, py: Python<'py>) -> PyResult<(Bound<'py, PyArray2<f64>>, Bound<'py, PyAny>)> {
+                    let sim = &mut self.inner;
+                    let loads = py.detach(|| sim.body_loads());
+                    crate::bodies::$d::load_arrays(py, &loads)
+                }
+                /// Hydraulic force and torque on every body averaged over the last step (the
+                /// Runge–Kutta weighted mean of its stage loads).
+                fn body_step_loads<'py>(&self, py: Python<'py>) -> PyResult<(Bound<'py, PyArray2<f64>>, Bound<'py, PyAny>)> {
+                    let loads = self.inner.coupling.as_ref().map_or(&[][..], |c| c.step_hydraulic_loads());
+                    crate::bodies::$d::load_arrays(py, loads)
+                }
+                /// Contact force and torque on every body over the last step.
+                fn body_contact_loads<'py>(&self, py: Python<'py>) -> PyResult<(Bound<'py, PyArray2<f64>>, Bound<'py, PyAny>)> {
+                    let loads = self.inner.coupling.as_ref().map_or(&[][..], |c| c.contacts.contact_loads());
+                    crate::bodies::$d::load_arrays(py, loads)
+                }
+                /// `(first, end)` of every body's elements among the scene's elements.
+                fn body_element_ranges(&self) -> Vec<(usize, usize)> {
+                    self.inner.coupling.as_ref().map_or(Vec::new(), |c| c.element_ranges.iter().map(|r| (r.start, r.end)).collect())
                 }
                 /// Right-hand side of the current state: (dx/dt, dω/dt, dm/dt, d(mu)/dt).
                 fn derivatives<'py>(&mut self, py: Python<'py>) -> PyResult<(Bound<'py, PyArray2<f64>>, Bound<'py, PyArray1<f64>>, Bound<'py, PyArray1<f64>>, Bound<'py, PyArray2<f64>>)> {

@@ -16,6 +16,8 @@ macro_rules! dimension_modules {
     () => {
         #[path = "../shared/checkpoint.rs"]
         pub mod checkpoint;
+        #[path = "../shared/coupling.rs"]
+        pub mod coupling;
         #[path = "../shared/dem.rs"]
         pub mod dem;
         #[path = "../shared/dem_presets.rs"]

@@ -85,7 +85,7 @@ fn warm_start_from(points: &mut [ImpulsePoint], previous: &[ImpulsePoint]) {
 }
 
 /// Runge–Kutta weights of the three stage rates in the step's update (1/6, 1/6, 2/3).
-const STAGE_WEIGHTS: [f64; 3] = [1.0 / 6.0, 1.0 / 6.0, 2.0 / 3.0];
+pub const STAGE_WEIGHTS: [f64; 3] = [1.0 / 6.0, 1.0 / 6.0, 2.0 / 3.0];
 
 /// Contact state of a scene.
 pub struct ContactSolver {

@@ -10,7 +10,7 @@ use super::contact::{ContactRecord, ContactSettings, ContactSolver};
 use floe_contact::MaterialTable;
 
 /// Stage coefficients `(a, b, c)`: `U ← a·Uⁿ + b·(U + Δt L(U))`, standing for time `tⁿ + c Δt`.
-const STAGES: [(f64, f64, f64); 3] = [(0.0, 1.0, 1.0), (0.75, 0.25, 0.5), (1.0 / 3.0, 2.0 / 3.0, 1.0)];
+pub(crate) const STAGES: [(f64, f64, f64); 3] = [(0.0, 1.0, 1.0), (0.75, 0.25, 0.5), (1.0 / 3.0, 2.0 / 3.0, 1.0)];
 
 /// A scene of bodies and contacts.
 pub struct DemSimulation {

@@ -6,7 +6,11 @@ use super::simulation::{Simulation, WallInfo};
 use super::sph::elements::Elements;
 use super::sph::neighbours::bounding_box;
 use super::sph::particles::Particles;
+use super::body::BodySet;
+use super::contact::{ContactSettings, ContactSolver};
+use super::coupling::BodyCoupling;
 use super::sph::wall_shapes;
+use floe_contact::MaterialTable;
 use floe_sph::{FluidConfig, Tait, Transport};
 use std::ops::Range;
 
@@ -30,7 +34,15 @@ pub struct SceneBuilder {
     elements: Elements,
     walls: Vec<WallInfo>,
     initial_velocity: Vec<Vector>,
+    bodies: Option<(BodySet, MaterialTable, ContactSettings)>,
 }
+
+/// Fluid within this fraction of Δx of a body's surface is pushed out to it when the scene is
+/// built (issue 5, item 3), and fluid inside a body is removed.
+pub const BODY_CLEARANCE: f64 = 0.5;
+/// Points per axis of the sub-lattice on which the part of a particle's cell outside a body
+/// is measured (8² in 2D, 8³ in 3D).
+pub const CELL_SAMPLES: usize = 8;
 
 impl SceneBuilder {
     /// An empty scene of particle spacing `dx` with the default settings.
@@ -48,7 +60,16 @@ impl SceneBuilder {
             elements: Elements::default(),
             walls: Vec::new(),
             initial_velocity: Vec::new(),
+            bodies: None,
         }
+    }
+
+    /// Puts `bodies` (with their contact `materials` and `settings`) in the scene. Every body
+    /// with a volume gets boundary elements at spacing Δx, a wall named `body <i>`, when the
+    /// scene is built; bodies without one (contact walls) act only through contacts. The
+    /// bodies take the scene's gravity.
+    pub fn set_bodies(&mut self, bodies: BodySet, materials: MaterialTable, settings: ContactSettings) {
+        self.bodies = Some((bodies, materials, settings));
     }
 
     /// Number of fluid particles so far.
@@ -198,6 +219,18 @@ impl SceneBuilder {
                 return Err(format!("fluid particle {a} at {:?} lies outside the domain", self.particles.position[a].as_slice()));
             }
         }
+        let coupling = match self.bodies.take() {
+            Some((mut bodies, materials, settings)) => {
+                bodies.gravity = self.gravity;
+                let contacts = ContactSolver::new(materials, settings, &bodies)?;
+                Some(self.add_body_elements(bodies, contacts)?)
+            }
+            None => None,
+        };
+        let removed = match &coupling {
+            Some(c) => self.cut_out_bodies(c),
+            None => Vec::new(),
+        };
         let eos = Tait::new(self.config.rho0, self.config.c0, self.config.gamma);
         for (range, surface) in &self.fills {
             for a in range.clone() {
@@ -207,7 +240,141 @@ impl SceneBuilder {
                 self.particles.momentum[a] = self.initial_velocity[a] * self.particles.mass[a];
             }
         }
-        Simulation::new(self.config, self.gravity, domain, self.threads, self.particles, self.elements, self.walls)
+        if !removed.is_empty() {
+            let kept: Vec<u32> = (0..self.particles.len() as u32).filter(|&a| !removed[a as usize]).collect();
+            if kept.is_empty() {
+                return Err("every fluid particle lies inside a body".into());
+            }
+            self.particles.permute(&kept);
+            self.particles.id = (0..kept.len() as u32).collect();
+        }
+        let mut sim =
+            Simulation::new(self.config, self.gravity, domain, self.threads, self.particles, self.elements, self.walls)?;
+        if let Some(c) = coupling {
+            sim.attach_bodies(c)?;
+        }
+        Ok(sim)
+    }
+
+    /// Lays boundary elements at spacing Δx over every body with a volume, appends them (as
+    /// walls `body <i>`) after every other element, and returns the coupling.
+    fn add_body_elements(&mut self, bodies: BodySet, contacts: ContactSolver) -> Result<BodyCoupling, String> {
+        let first = self.elements.len();
+        let mut locals = Vec::with_capacity(bodies.len());
+        for (i, body) in bodies.bodies.iter().enumerate() {
+            let mut local = Elements::default();
+            if body.shape.unit_mass_properties().is_some() {
+                let surface = body.shape.surface_elements(self.config.dx).map_err(|e| format!("body {i}: {e}"))?;
+                for k in 0..surface.len() {
+                    local.push(surface.position[k], surface.normal[k], surface.size[k], 0);
+                }
+                let index = self.walls.len() as u32;
+                let start = self.elements.len();
+                let mut world = local.clone();
+                let rotation = body.state.rotation;
+                for k in 0..world.len() {
+                    world.position[k] = body.origin() + rotation * local.position[k];
+                    world.normal[k] = rotation * local.normal[k];
+                }
+                self.elements.append(world, index);
+                self.walls.push(WallInfo { name: format!("body {i}"), elements: start..self.elements.len() });
+            }
+            locals.push(local);
+        }
+        Ok(BodyCoupling::new(bodies, contacts, locals, first))
+    }
+
+    /// Cuts the fluid out of the bodies (issue 5, item 3) so that the volume it leaves free is
+    /// the bodies' own to within half a particle's: the part of each particle's lattice cell
+    /// (Δx^d around it) outside a body is measured on a sub-lattice of [`CELL_SAMPLES`] points
+    /// per axis, and of the particles whose cells the surface cuts, the round(Σ outside parts)
+    /// with the largest outside parts are kept; the rest are marked for removal (the returned
+    /// flags). A kept particle closer than [`BODY_CLEARANCE`] Δx to the surface is pushed out
+    /// along the surface normal to that distance. (The hydraulic force on a body follows the
+    /// volume the fluid leaves free, so a plain clearance, or the lattice count of the points
+    /// outside, would be off by a few % for a body of a few Δx.)
+    fn cut_out_bodies(&mut self, coupling: &BodyCoupling) -> Vec<bool> {
+        let dx = self.config.dx;
+        let clearance = BODY_CLEARANCE * dx;
+        let half_diagonal = 0.5 * dx * (DIM as f64).sqrt();
+        let mut removed = vec![false; self.particles.len()];
+        for (i, body) in coupling.bodies.bodies.iter().enumerate() {
+            if coupling.element_ranges[i].is_empty() {
+                continue;
+            }
+            let (origin, rotation) = (body.origin(), body.state.rotation);
+            let (lo, hi) = body.shape.aabb(&origin, &rotation);
+            let outside_part = |x: &Vector| -> f64 {
+                let (inside, nearest) = body.shape.project_point(&origin, &rotation, x);
+                if (x - nearest).norm() > half_diagonal {
+                    return if inside { 0.0 } else { 1.0 };
+                }
+                let n = CELL_SAMPLES;
+                let mut outside = 0usize;
+                let mut index = [0usize; DIM];
+                loop {
+                    let mut p = *x;
+                    for d in 0..DIM {
+                        p[d] += ((index[d] as f64 + 0.5) / n as f64 - 0.5) * dx;
+                    }
+                    if !body.shape.project_point(&origin, &rotation, &p).0 {
+                        outside += 1;
+                    }
+                    let mut axis = 0;
+                    loop {
+                        if axis == DIM {
+                            return outside as f64 / (n as f64).powi(DIM as i32);
+                        }
+                        index[axis] += 1;
+                        if index[axis] < n {
+                            break;
+                        }
+                        index[axis] = 0;
+                        axis += 1;
+                    }
+                }
+            };
+            // (outside part, particle) of every particle whose cell the surface may cut.
+            let mut cut: Vec<(f64, usize)> = Vec::new();
+            for (a, x) in self.particles.position.iter().enumerate() {
+                if removed[a] || (0..DIM).any(|d| x[d] < lo[d] - dx || x[d] > hi[d] + dx) {
+                    continue;
+                }
+                let part = outside_part(x);
+                if part < 1.0 {
+                    cut.push((part, a));
+                }
+            }
+            let keep = cut.iter().map(|c| c.0).sum::<f64>().round() as usize;
+            cut.sort_by(|p, q| q.0.total_cmp(&p.0).then(p.1.cmp(&q.1)));
+            for &(_, a) in &cut[keep.min(cut.len())..] {
+                removed[a] = true;
+            }
+            for &(_, a) in &cut[..keep.min(cut.len())] {
+                let x = &mut self.particles.position[a];
+                let (inside, nearest) = body.shape.project_point(&origin, &rotation, x);
+                let away = *x - nearest;
+                let distance = away.norm();
+                if inside && distance > 0.0 {
+                    // A kept particle whose centre lies in the body (its cell mostly outside):
+                    // out through the nearest point of the surface.
+                    *x = nearest - away * (clearance / distance);
+                } else if distance == 0.0 {
+                    let normal = match coupling.element_ranges[i].clone().min_by(|&k, &l| {
+                        let dk = (self.elements.position[k] - nearest).norm_squared();
+                        let dl = (self.elements.position[l] - nearest).norm_squared();
+                        dk.total_cmp(&dl)
+                    }) {
+                        Some(k) => self.elements.normal[k],
+                        None => continue,
+                    };
+                    *x = nearest + normal * clearance;
+                } else if distance < clearance {
+                    *x = nearest + away * (clearance / distance);
+                }
+            }
+        }
+        removed
     }
 }
 

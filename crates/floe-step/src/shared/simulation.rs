@@ -1,11 +1,14 @@
 //! A running simulation: state, neighbour lists, the TVD RK3 step (METHOD-NOTES §7) and the
 //! checks that stop a run that goes wrong while keeping the last good state.
 
+use super::body::math::FiniteAll;
 use super::math::{moment, AngularVector, Matrix, Vector, DIM};
 use super::sph::elements::Elements;
 use super::sph::neighbours::{CellGrid, NeighbourList, PairNumbering};
 use super::sph::particles::{Derivatives, Particles};
 use super::sph::rhs::{FluidSolver, RhsSummary};
+use super::coupling::BodyCoupling;
+use super::dem::STAGES;
 use crate::error::{FailureKind, StepError};
 use floe_sph::FluidConfig;
 use rayon::prelude::*;
@@ -70,6 +73,12 @@ pub struct Simulation {
     /// Pair interactions (pairs closer than 2h) computed so far, each counted twice (from both
     /// particles, as a gather loop would), summed over right-hand-side evaluations.
     pub pair_evaluations: u64,
+    /// Bodies in the fluid, when the scene has any.
+    pub coupling: Option<BodyCoupling>,
+    /// Particles within reach of every body element (rows in body-element order).
+    body_element_pairs: NeighbourList,
+    /// Positions of the body elements when the lists were built.
+    element_origin: Vec<Vector>,
 }
 
 impl Simulation {
@@ -113,9 +122,28 @@ impl Simulation {
             rebuilds: 0,
             rhs_evaluations: 0,
             pair_evaluations: 0,
+            coupling: None,
+            body_element_pairs: NeighbourList::default(),
+            element_origin: Vec::new(),
         };
         sim.check_state(&sim.particles).map_err(|e| e.to_string())?;
         Ok(sim)
+    }
+
+    /// Adds the bodies of `coupling`, whose elements must be the last of [`Simulation::elements`]
+    /// (see `SceneBuilder::add_bodies`); places them.
+    pub fn attach_bodies(&mut self, coupling: BodyCoupling) -> Result<(), String> {
+        if coupling.elements().end != self.elements.len() {
+            return Err(format!(
+                "the bodies' elements end at {} but the scene has {} elements",
+                coupling.elements().end,
+                self.elements.len()
+            ));
+        }
+        coupling.place(&mut self.elements);
+        self.coupling = Some(coupling);
+        self.forget_lists();
+        Ok(())
     }
 
     /// Number of worker threads.
@@ -153,6 +181,12 @@ impl Simulation {
             let egrid = CellGrid::build(&self.elements.position, radius);
             NeighbourList::build(x, &self.elements.position, &egrid, radius, false)
         };
+        if let Some(c) = &self.coupling {
+            let body = &self.elements.position[c.elements()];
+            self.body_element_pairs = NeighbourList::build(body, x, &grid, radius, false);
+            self.element_origin.clear();
+            self.element_origin.extend_from_slice(body);
+        }
         self.list_origin = origin;
     }
 
@@ -174,7 +208,28 @@ impl Simulation {
             .zip(self.list_origin.par_iter())
             .map(|(x, x0)| (x - x0).norm_squared())
             .reduce(|| 0.0, f64::max);
-        worst < limit * limit
+        let elements = match &self.coupling {
+            Some(c) if c.moving && self.element_origin.len() == c.element_count() => self.elements.position[c.elements()]
+                .par_iter()
+                .zip(self.element_origin.par_iter())
+                .map(|(x, x0)| (x - x0).norm_squared())
+                .reduce(|| 0.0, f64::max),
+            _ => 0.0,
+        };
+        worst.max(elements) < limit * limit
+    }
+
+    /// Hydraulic force and torque on every body in the state the solver was last evaluated
+    /// at (the caller evaluates first).
+    fn evaluated_body_loads(&self, state: &Particles) -> Vec<super::body::bodies::Load> {
+        match &self.coupling {
+            Some(c) => {
+                let range = c.elements();
+                let rates = self.solver.element_loads_in(state, &self.elements, range, &self.body_element_pairs);
+                c.hydraulic_loads(&self.elements, &rates)
+            }
+            None => Vec::new(),
+        }
     }
 
     /// Prepares and evaluates the right-hand side of stage state `which` (None: the step
@@ -192,10 +247,17 @@ impl Simulation {
         summary
     }
 
-    /// Time step of METHOD-NOTES §7: `min(K h / max(c + |u − u0|), 0.25 √(h / |f|max))`.
+    /// Time step of METHOD-NOTES §7: `min(K h / max(c + |u − u0|), 0.25 √(h / |f|max))`; with
+    /// moving bodies the signal speed includes the fastest body element (so that no element
+    /// crosses more than K h of fluid in a step) and the soft contacts' `t_c / 50` (4.47) caps it.
     fn time_step(&self, s: &RhsSummary) -> (f64, usize) {
         let h = self.solver.kernel.h;
-        let acoustic = self.solver.config.cfl * h / s.max_signal_speed.0;
+        let (body_speed, contact_limit) = match self.coupling.as_ref().filter(|c| c.moving) {
+            Some(c) => (c.max_element_speed(&self.elements), c.contacts.time_step_limit(&c.bodies)),
+            None => (0.0, None),
+        };
+        let acoustic = self.solver.config.cfl * h / (s.max_signal_speed.0 + body_speed);
+        let acoustic = contact_limit.map_or(acoustic, |t| acoustic.min(t));
         let force = if s.max_acceleration.0 > 0.0 { 0.25 * (h / s.max_acceleration.0).sqrt() } else { f64::INFINITY };
         if force < acoustic {
             (force, s.max_acceleration.1)
@@ -205,14 +267,47 @@ impl Simulation {
     }
 
     /// Advances one step of at most `max_dt`; returns the step taken. On failure the state
-    /// stays as it was before the step.
+    /// (fluid and bodies) stays as it was before the step.
     pub fn step(&mut self, max_dt: f64) -> Result<f64, StepError> {
         let pool = self.pool.clone();
         let result = pool.install(|| self.step_inner(max_dt));
-        if result.is_ok() {
-            self.step += 1;
+        match &result {
+            Ok(_) => self.step += 1,
+            Err(_) => {
+                if let Some(c) = self.coupling.as_mut().filter(|c| c.moving) {
+                    c.bodies.restore_start();
+                    c.place(&mut self.elements);
+                }
+            }
         }
         result
+    }
+
+    /// Whether bodies move in this scene (then they are integrated in the stages).
+    fn bodies_move(&self) -> bool {
+        self.coupling.as_ref().is_some_and(|c| c.moving)
+    }
+
+    /// The bodies' stage `stage` of a step of `dt` (METHOD-NOTES §7), with the
+    /// hydraulic loads of the state just evaluated (`state`) and the contact loads of `stage`;
+    /// then the elements are placed where the bodies went.
+    fn body_stage(&mut self, state: Option<usize>, stage: usize, dt: f64) {
+        if !self.bodies_move() {
+            return;
+        }
+        let particles = match state {
+            None => &self.particles,
+            Some(s) => &self.stage[s],
+        };
+        let hydraulic = self.evaluated_body_loads(particles);
+        let (a, b, c) = STAGES[stage];
+        let time = self.time + c * dt;
+        let coupling = self.coupling.as_mut().expect("bodies move");
+        coupling.stage_loads(&hydraulic, stage, dt, b);
+        let loads = std::mem::take(&mut coupling.stage_loads);
+        coupling.bodies.stage(a, b, dt, &loads, time);
+        coupling.stage_loads = loads;
+        coupling.place(&mut self.elements);
     }
 
     fn step_inner(&mut self, max_dt: f64) -> Result<f64, StepError> {
@@ -223,6 +318,9 @@ impl Simulation {
         }
         for s in &mut self.stage {
             s.clone_from(&self.particles);
+        }
+        if let Some(c) = self.coupling.as_mut().filter(|c| c.moving) {
+            c.bodies.begin_step();
         }
         let summary = self.evaluate(None);
         self.check_rates(&summary, "at the step start")?;
@@ -239,19 +337,21 @@ impl Simulation {
         }
         let dt = dt_limit.min(max_dt);
         // U1 = Un + Δt L(Un)
-        let [s1, s2] = &mut self.stage;
+        self.body_stage(None, 0, dt);
+        let [s1, _] = &mut self.stage;
         s1.combine(0.0, &self.particles, 1.0, &self.particles, dt, &self.derivatives);
-        let _ = s2;
         self.refresh_lists_for(0);
         let stage = self.evaluate(Some(0));
         self.check_rates(&stage, "in a Runge–Kutta stage")?;
         // U2 = ¾ Un + ¼ (U1 + Δt L(U1))
+        self.body_stage(Some(0), 1, dt);
         let [s1, s2] = &mut self.stage;
         s2.combine(0.75, &self.particles, 0.25, s1, dt, &self.derivatives);
         self.refresh_lists_for(1);
         let stage = self.evaluate(Some(1));
         self.check_rates(&stage, "in a Runge–Kutta stage")?;
         // Un+1 = ⅓ Un + ⅔ (U2 + Δt L(U2)), written into stage 0.
+        self.body_stage(Some(1), 2, dt);
         let [s1, s2] = &mut self.stage;
         s1.combine(1.0 / 3.0, &self.particles, 2.0 / 3.0, s2, dt, &self.derivatives);
         let next = std::mem::take(&mut self.stage[0]);
@@ -259,10 +359,39 @@ impl Simulation {
             self.stage[0] = next;
             return Err(e);
         }
+        self.end_body_step(dt)?;
         self.stage[0] = std::mem::replace(&mut self.particles, next);
         self.time += dt;
         self.last_dt = dt;
         Ok(dt)
+    }
+
+    /// Hard contact impulses at the end of a step (§4.6) and the check that every body state is
+    /// finite; the elements are placed with the bodies' final velocities.
+    fn end_body_step(&mut self, dt: f64) -> Result<(), StepError> {
+        let Some(c) = self.coupling.as_mut().filter(|c| c.moving) else {
+            return Ok(());
+        };
+        let g = c.bodies.gravity.norm();
+        c.contacts.end_of_step(&mut c.bodies.bodies, dt, g);
+        let bad = c.bodies.bodies.iter().position(|b| {
+            let s = &b.state;
+            !(s.com.iter().chain(s.velocity.iter()).all(|v| v.is_finite())
+                && super::body::math::rotation_log(&s.rotation).is_finite_all()
+                && s.angular_velocity.is_finite_all())
+        });
+        if let Some(i) = bad {
+            let s = c.bodies.bodies[i].state;
+            return Err(StepError {
+                kind: FailureKind::BodyNonFinite,
+                particle: i as u32,
+                step: self.step,
+                time: self.time,
+                detail: format!("body {i}: position {:?}, velocity {:?}", s.com.as_slice(), s.velocity.as_slice()),
+            });
+        }
+        c.place(&mut self.elements);
+        Ok(())
     }
 
     /// Stops the step when a right-hand side (`when`: at the step start or in a stage) has
@@ -360,7 +489,24 @@ impl Simulation {
     /// zero and the clock back to 0. The particles settle into the discrete equilibrium of the
     /// scheme near walls and free surfaces, which the analytic hydrostatic fill is not
     /// (the wall and lattice kernel sums differ from their continuous values by a few %).
+    /// Bodies are held where they are meanwhile (their elements are walls at rest).
     pub fn relax(&mut self, duration: f64, tau: f64) -> Result<(), StepError> {
+        let moving = self.coupling.as_ref().is_some_and(|c| c.moving);
+        if let Some(c) = self.coupling.as_mut() {
+            c.moving = false;
+            for k in c.elements() {
+                self.elements.velocity[k] = Vector::zeros();
+            }
+        }
+        let result = self.relax_fluid(duration, tau);
+        if let Some(c) = self.coupling.as_mut() {
+            c.moving = moving;
+            c.place(&mut self.elements);
+        }
+        result
+    }
+
+    fn relax_fluid(&mut self, duration: f64, tau: f64) -> Result<(), StepError> {
         let start_time = self.time;
         while self.time < start_time + duration {
             let dt = self.step(start_time + duration - self.time)?;
@@ -406,13 +552,27 @@ impl Simulation {
             self.rhs_evaluations,
             self.pair_evaluations,
         );
+        let saved_bodies = (std::mem::take(&mut self.body_element_pairs), std::mem::take(&mut self.element_origin));
         let out = pool.install(|| {
             self.rebuild_lists(false);
             f(self)
         });
         (self.pairs, self.numbering, self.wall_pairs, self.list_origin, self.rhs_evaluations, self.pair_evaluations) =
             saved;
+        (self.body_element_pairs, self.element_origin) = saved_bodies;
         out
+    }
+
+    /// Hydraulic force and torque (about its centre of mass) on every body in the current state
+    /// (3.74, 4.9); zero for bodies without elements. Empty without bodies.
+    pub fn body_loads(&mut self) -> Vec<super::body::bodies::Load> {
+        if self.coupling.is_none() {
+            return Vec::new();
+        }
+        self.with_own_lists(|sim| {
+            sim.evaluate(None);
+            sim.evaluated_body_loads(&sim.particles)
+        })
     }
 
     /// Pressure on every wall element, `P_k = L_k·n_k/s_k` (3.73 for the conservative walls).
