@@ -77,8 +77,21 @@ pub struct Simulation {
     pub coupling: Option<BodyCoupling>,
     /// Particles within reach of every body element (rows in body-element order).
     body_element_pairs: NeighbourList,
-    /// Positions of the body elements when the lists were built.
+    /// Positions of the body elements when the particle–element lists were built.
     element_origin: Vec<Vector>,
+    /// Positions of the particles when the particle–element lists were built (moving bodies
+    /// only: those lists are then rebuilt on their own).
+    wall_origin: Vec<Vector>,
+}
+
+/// Which neighbour lists a state needs rebuilt.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+enum Rebuild {
+    Nothing,
+    /// The particle–element lists only.
+    Walls,
+    /// Every list.
+    All,
 }
 
 impl Simulation {
@@ -125,6 +138,7 @@ impl Simulation {
             coupling: None,
             body_element_pairs: NeighbourList::default(),
             element_origin: Vec::new(),
+            wall_origin: Vec::new(),
         };
         sim.check_state(&sim.particles).map_err(|e| e.to_string())?;
         Ok(sim)
@@ -171,10 +185,17 @@ impl Simulation {
     /// or a checkpoint's), which become the lists' reference.
     pub(crate) fn build_lists_at(&mut self, origin: Vec<Vector>) {
         let radius = self.list_radius();
-        let x = &origin;
-        let grid = CellGrid::build(x, radius);
-        self.pairs = NeighbourList::build(x, x, &grid, radius, true);
+        let grid = CellGrid::build(&origin, radius);
+        self.pairs = NeighbourList::build(&origin, &origin, &grid, radius, true);
         self.numbering = PairNumbering::new(&self.pairs);
+        self.build_wall_lists(&origin, &grid);
+        self.list_origin = origin;
+    }
+
+    /// Builds the particle–element lists (and the body-element–particle list) for particles at
+    /// `x` on their cell `grid`; `x` becomes their reference.
+    fn build_wall_lists(&mut self, x: &[Vector], grid: &CellGrid) {
+        let radius = self.list_radius();
         self.wall_pairs = if self.elements.is_empty() {
             NeighbourList::build(x, &[], &CellGrid::build(&[], radius), radius, false)
         } else {
@@ -183,11 +204,23 @@ impl Simulation {
         };
         if let Some(c) = &self.coupling {
             let body = &self.elements.position[c.elements()];
-            self.body_element_pairs = NeighbourList::build(body, x, &grid, radius, false);
+            self.body_element_pairs = NeighbourList::build(body, x, grid, radius, false);
             self.element_origin.clear();
             self.element_origin.extend_from_slice(body);
+            if c.moving {
+                self.wall_origin.clear();
+                self.wall_origin.extend_from_slice(x);
+            }
         }
-        self.list_origin = origin;
+    }
+
+    /// Rebuilds only the particle–element lists at the particles' current positions (bodies
+    /// moved, the particle pairs are still valid).
+    fn rebuild_wall_lists(&mut self) {
+        let grid = CellGrid::build(&self.particles.position, self.list_radius());
+        let x = std::mem::take(&mut self.particles.position);
+        self.build_wall_lists(&x, &grid);
+        self.particles.position = x;
     }
 
     /// Drops the neighbour lists' reference, so that the next step builds them anew.
@@ -201,22 +234,36 @@ impl Simulation {
     }
 
     fn lists_still_valid(&self, state: &Particles) -> bool {
+        self.lists_to_rebuild(state) == Rebuild::Nothing
+    }
+
+    /// Which lists `state` needs rebuilt: the particle pairs when some particle moved half the
+    /// skin since they were built; with moving bodies, only the particle–element lists when
+    /// some body element (or particle) moved that much since those were built, so a fast body
+    /// costs a rebuild of its walls' lists, not of every pair.
+    fn lists_to_rebuild(&self, state: &Particles) -> Rebuild {
         let limit = 0.5 * SKIN * self.solver.kernel.support;
-        let worst = state
-            .position
-            .par_iter()
-            .zip(self.list_origin.par_iter())
-            .map(|(x, x0)| (x - x0).norm_squared())
-            .reduce(|| 0.0, f64::max);
-        let elements = match &self.coupling {
-            Some(c) if c.moving && self.element_origin.len() == c.element_count() => self.elements.position[c.elements()]
-                .par_iter()
-                .zip(self.element_origin.par_iter())
-                .map(|(x, x0)| (x - x0).norm_squared())
-                .reduce(|| 0.0, f64::max),
-            _ => 0.0,
+        let farthest = |now: &[Vector], then: &[Vector]| {
+            now.par_iter().zip(then.par_iter()).map(|(x, x0)| (x - x0).norm_squared()).reduce(|| 0.0, f64::max)
         };
-        worst.max(elements) < limit * limit
+        if self.list_origin.len() != state.len() || farthest(&state.position, &self.list_origin) >= limit * limit {
+            return Rebuild::All;
+        }
+        match &self.coupling {
+            Some(c) if c.moving => {
+                let elements = &self.elements.position[c.elements()];
+                if self.element_origin.len() != elements.len()
+                    || self.wall_origin.len() != state.len()
+                    || farthest(elements, &self.element_origin) >= limit * limit
+                    || farthest(&state.position, &self.wall_origin) >= limit * limit
+                {
+                    Rebuild::Walls
+                } else {
+                    Rebuild::Nothing
+                }
+            }
+            _ => Rebuild::Nothing,
+        }
     }
 
     /// Hydraulic force and torque on every body in the state the solver was last evaluated
@@ -311,10 +358,14 @@ impl Simulation {
     }
 
     fn step_inner(&mut self, max_dt: f64) -> Result<f64, StepError> {
-        if self.list_origin.len() != self.particles.len() || !self.lists_still_valid(&self.particles) {
-            self.rebuilds += 1;
-            // Reordering along the grid every few rebuilds keeps neighbours close in memory.
-            self.rebuild_lists(self.rebuilds % 8 == 1);
+        match self.lists_to_rebuild(&self.particles) {
+            Rebuild::All => {
+                self.rebuilds += 1;
+                // Reordering along the grid every few rebuilds keeps neighbours close in memory.
+                self.rebuild_lists(self.rebuilds % 8 == 1);
+            }
+            Rebuild::Walls => self.rebuild_wall_lists(),
+            Rebuild::Nothing => {}
         }
         for s in &mut self.stage {
             s.clone_from(&self.particles);
@@ -413,9 +464,14 @@ impl Simulation {
 
     /// Rebuilds the neighbour lists on stage state `s` if particles moved too far.
     fn refresh_lists_for(&mut self, s: usize) {
-        if !self.lists_still_valid(&self.stage[s]) {
+        let needed = self.lists_to_rebuild(&self.stage[s]);
+        if needed != Rebuild::Nothing {
             std::mem::swap(&mut self.particles, &mut self.stage[s]);
-            self.rebuild_lists(false);
+            if needed == Rebuild::All {
+                self.rebuild_lists(false);
+            } else {
+                self.rebuild_wall_lists();
+            }
             std::mem::swap(&mut self.particles, &mut self.stage[s]);
         }
     }
@@ -552,14 +608,18 @@ impl Simulation {
             self.rhs_evaluations,
             self.pair_evaluations,
         );
-        let saved_bodies = (std::mem::take(&mut self.body_element_pairs), std::mem::take(&mut self.element_origin));
+        let saved_bodies = (
+            std::mem::take(&mut self.body_element_pairs),
+            std::mem::take(&mut self.element_origin),
+            std::mem::take(&mut self.wall_origin),
+        );
         let out = pool.install(|| {
             self.rebuild_lists(false);
             f(self)
         });
         (self.pairs, self.numbering, self.wall_pairs, self.list_origin, self.rhs_evaluations, self.pair_evaluations) =
             saved;
-        (self.body_element_pairs, self.element_origin) = saved_bodies;
+        (self.body_element_pairs, self.element_origin, self.wall_origin) = saved_bodies;
         out
     }
 
