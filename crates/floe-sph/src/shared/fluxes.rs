@@ -144,24 +144,28 @@ impl FluxContext<'_> {
     /// to p_k (½ by default; 1 is §6 as written). Within 0.2h of the element's plane a
     /// contact pressure is added (see `FluidConfig::wall_contact`).
     #[inline]
-    pub fn wall_star_pressure(&self, a: usize, k: usize, elements: &Elements) -> f64 {
-        self.wall_pressures(a, k, elements).0
+    pub fn wall_star_pressure(&self, a: usize, k: usize, elements: &Elements, approach: Option<&Vector>) -> f64 {
+        self.wall_pressures(a, k, elements, approach).0
     }
 
     /// The wall star pressure of [`FluxContext::wall_star_pressure`] and the pressure of a's
     /// state extrapolated towards the element, `P(ρ_a + ∇ρ_a·d)`: the star pressure a wall
     /// moving with the fluid would return.
+    /// `approach`, when given, is the unit vector (towards the wall) along which a's speed
+    /// relative to the element is measured instead of `−n_k`: the mean normal of the elements
+    /// facing the same way, so that fluid sliding past a curved wall meets no pressure from
+    /// the spread of its elements' normals.
     #[inline]
-    pub fn wall_pressures(&self, a: usize, k: usize, elements: &Elements) -> (f64, f64) {
+    pub fn wall_pressures(&self, a: usize, k: usize, elements: &Elements, approach: Option<&Vector>) -> (f64, f64) {
         let (rho, u) = self.extrapolate(a, &elements.position[k]);
         let p_static = self.eos.pressure(rho);
-        (self.wall_star_pressure_of(a, k, elements, rho, &u), p_static)
+        (self.wall_star_pressure_of(a, k, elements, rho, &u, approach), p_static)
     }
 
     #[inline]
-    fn wall_star_pressure_of(&self, a: usize, k: usize, elements: &Elements, rho: f64, u: &Vector) -> f64 {
+    fn wall_star_pressure_of(&self, a: usize, k: usize, elements: &Elements, rho: f64, u: &Vector, approach: Option<&Vector>) -> f64 {
         let normal = elements.facing_normal(k, &self.particles.position[a]);
-        let e = -normal;
+        let e = approach.copied().unwrap_or(-normal);
         let un = u.dot(&e);
         let wall_un = elements.velocity[k].dot(&e);
         let left = Side::new(rho, un, self.eos);

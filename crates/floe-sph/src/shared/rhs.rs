@@ -40,6 +40,10 @@ const FAST_ALONG_WALL: f64 = 0.01;
 /// but in 2D the surface rises at the walls (0.13 Δx at H/20, 0.19 Δx at H/40 after 10 s).
 const SLOW_NEIGHBOUR_SHARE: f64 = 0.25;
 
+/// Elements whose normals are within this angle of each other count as one face when a
+/// particle's approach direction to an element is averaged (a box's faces meet at 90°).
+const SAME_FACE_ANGLE: f64 = std::f64::consts::FRAC_PI_4;
+
 /// Per-stage quantities the time step needs (METHOD-NOTES §7).
 #[derive(Clone, Copy, Debug, Default)]
 pub struct RhsSummary {
@@ -93,6 +97,10 @@ pub struct FluidSolver {
     lattice: LatticeSums,
     /// Weight of the renormalised pressure force of every particle (consistent walls).
     blend: Vec<f64>,
+    /// Per (particle, element) slot of the wall list, the direction (towards the wall) along
+    /// which the particle's speed relative to the element is measured (see
+    /// [`FluidSolver::smooth_approach`]).
+    approach: Vec<Vector>,
 }
 
 /// Kernel sums over the regular lattice of spacing Δx, the bulk values the near-wall
@@ -185,6 +193,7 @@ impl FluidSolver {
         Self {
             lattice,
             blend: Vec::new(),
+            approach: Vec::new(),
             config,
             kernel,
             eos,
@@ -254,6 +263,7 @@ impl FluidSolver {
         }
         self.wall_factors = factors;
         self.gamma = gamma;
+        self.smooth_approach(&particles.position, elements, wall_pairs);
         if self.config.walls == WallTreatment::Consistent {
             self.interior_blend(&particles.position, pairs, elements, wall_pairs);
         }
@@ -292,6 +302,50 @@ impl FluidSolver {
             *out = own[a] + share * (nearest - own[a]);
         });
         self.blend = blend;
+    }
+
+    /// The direction along which particle a's speed relative to element k enters the wall
+    /// Riemann problem (METHOD-NOTES §6), for every slot of the wall list: minus the
+    /// |G_aj|-weighted mean of the facing normals of a's elements j within
+    /// [`SAME_FACE_ANGLE`] of k's. On a flat face this is `−n_k`; by a curved surface the
+    /// elements' normals spread over the kernel, and with each element's own normal, fluid
+    /// sliding past the surface at speed w would approach the elements ahead and leave those
+    /// behind at w sin α, so that their star pressures differ by ρc w sin α: a tangential drag of
+    /// order ρ c0 w (h/R)², which made the fluid stick to a sinking disc (R = 4 Δx, 2000 kg/m³:
+    /// 65% of the potential-flow acceleration after 0.09 s with the elements' normals, 84% with
+    /// the mean; at R = 8 Δx 91% with the mean).
+    fn smooth_approach(&mut self, positions: &[Vector], elements: &Elements, wall_pairs: &NeighbourList) {
+        let mut approach = std::mem::take(&mut self.approach);
+        approach.clear();
+        if self.config.walls == WallTreatment::Conservative {
+            // METHOD-NOTES §6 as written: each element's own normal.
+            self.approach = approach;
+            return;
+        }
+        approach.resize(wall_pairs.total(), Vector::zeros());
+        let factors = &self.wall_factors;
+        let same_face = SAME_FACE_ANGLE.cos();
+        split_by_offsets(&mut approach, wall_pairs.offsets()).into_par_iter().for_each(|(start, end, out)| {
+            let mut slot = 0;
+            for (a, xa) in positions.iter().enumerate().take(end).skip(start) {
+                let list = wall_pairs.of(a);
+                let base = wall_pairs.start(a);
+                for &k in list {
+                    let nk = elements.facing_normal(k as usize, xa);
+                    let mut sum = Vector::zeros();
+                    for (j, &e) in list.iter().enumerate() {
+                        let nj = elements.facing_normal(e as usize, xa);
+                        if nj.dot(&nk) > same_face {
+                            sum += nj * factors[base + j].norm();
+                        }
+                    }
+                    let norm = sum.norm();
+                    out[slot] = if norm > 0.0 { -sum / norm } else { -nk };
+                    slot += 1;
+                }
+            }
+        });
+        self.approach = approach;
     }
 
     fn context<'a>(&'a self, particles: &'a Particles) -> FluxContext<'a> {
@@ -354,11 +408,12 @@ impl FluidSolver {
     /// The wall star pressure of particle a and element k and, when a's pressure force is
     /// renormalised (`renormalised`), a's extrapolated pressure (else 0).
     #[inline]
-    fn wall_pressures(&self, ctx: &FluxContext, a: usize, k: usize, elements: &Elements, renormalised: bool) -> (f64, f64) {
+    fn wall_pressures(&self, ctx: &FluxContext, a: usize, k: usize, slot: usize, elements: &Elements, renormalised: bool) -> (f64, f64) {
+        let approach = self.approach.get(slot);
         if renormalised {
-            ctx.wall_pressures(a, k, elements)
+            ctx.wall_pressures(a, k, elements, approach)
         } else {
-            (ctx.wall_star_pressure(a, k, elements), 0.0)
+            (ctx.wall_star_pressure(a, k, elements, approach), 0.0)
         }
     }
 
@@ -509,7 +564,8 @@ impl FluidSolver {
                         }
                         weight += size;
                         normals += factor * factor.transpose();
-                        let (p_star, p_static) = this.wall_pressures(&ctx, a, k, elements, renormalised.is_some());
+                        let (p_star, p_static) =
+                            this.wall_pressures(&ctx, a, k, wall_base + slot, elements, renormalised.is_some());
                         wall_momentum += factor * (2.0 * particles.volume[a] * p_star);
                         wall_static += factor * (2.0 * particles.volume[a] * p_static);
                         div -= (elements.velocity[k] - u0a).dot(&factor);
@@ -568,8 +624,14 @@ impl FluidSolver {
     /// rate that is not its antisymmetric pair sum or a direct wall term (what the division by
     /// γ̂_a and the renormalisation add), shared among its elements in proportion to |G_ak|.
     /// `element_pairs` lists the particles within reach of each element.
-    pub fn element_loads(&self, particles: &Particles, elements: &Elements, element_pairs: &NeighbourList) -> Vec<Vector> {
-        self.element_loads_in(particles, elements, 0..elements.len(), element_pairs)
+    pub fn element_loads(
+        &self,
+        particles: &Particles,
+        elements: &Elements,
+        element_pairs: &NeighbourList,
+        wall_pairs: &NeighbourList,
+    ) -> Vec<Vector> {
+        self.element_loads_in(particles, elements, 0..elements.len(), element_pairs, wall_pairs)
     }
 
     /// [`FluidSolver::element_loads`] of the elements in `range` only, with row i of
@@ -581,6 +643,7 @@ impl FluidSolver {
         elements: &Elements,
         range: std::ops::Range<usize>,
         element_pairs: &NeighbourList,
+        wall_pairs: &NeighbourList,
     ) -> Vec<Vector> {
         let ctx = self.context(particles);
         let first = range.start;
@@ -599,7 +662,8 @@ impl FluidSolver {
                     let inv = self.inverse_fraction(a);
                     // size > 0, so a's wall weight is positive.
                     let renormalised = self.renormalised_inverse(a);
-                    let (p_star, p_static) = self.wall_pressures(&ctx, a, k, elements, renormalised.is_some());
+                    let slot = wall_pairs.start(a) + wall_pairs.of(a).iter().position(|&e| e as usize == k).unwrap_or(0);
+                    let (p_star, p_static) = self.wall_pressures(&ctx, a, k, slot, elements, renormalised.is_some());
                     let p_wall = match renormalised {
                         Some((_, blend)) => p_star - p_static * blend,
                         None => p_star,

@@ -272,7 +272,8 @@ impl Simulation {
         match &self.coupling {
             Some(c) => {
                 let range = c.elements();
-                let rates = self.solver.element_loads_in(state, &self.elements, range, &self.body_element_pairs);
+                let rates =
+                    self.solver.element_loads_in(state, &self.elements, range, &self.body_element_pairs, &self.wall_pairs);
                 c.hydraulic_loads(&self.elements, &rates)
             }
             None => Vec::new(),
@@ -583,7 +584,7 @@ impl Simulation {
             let grid = CellGrid::build(&sim.particles.position, radius);
             let element_pairs =
                 NeighbourList::build(&sim.elements.position, &sim.particles.position, &grid, radius, false);
-            sim.solver.element_loads(&sim.particles, &sim.elements, &element_pairs)
+            sim.solver.element_loads(&sim.particles, &sim.elements, &element_pairs, &sim.wall_pairs)
         })
     }
 
@@ -684,7 +685,7 @@ impl Simulation {
         let per_pair = (24 + std::mem::size_of::<Vector>()) as f64; // stored pair fluxes
         let lists = (self.pairs.bytes() + self.numbering.bytes() + self.wall_pairs.bytes()) as f64 / n
             + per_pair * self.numbering.pairs() as f64 / n
-            + v * self.wall_pairs.total() as f64 / n; // wall factors
+            + 2.0 * v * self.wall_pairs.total() as f64 / n; // wall factors, approach directions
         // Three copies of the state (step start and two stages) and the list origins.
         3.0 * state + v + derivs + prims + grads + wall_work + lists
     }
