@@ -37,8 +37,8 @@ pub struct SceneBuilder {
     bodies: Option<(BodySet, MaterialTable, ContactSettings)>,
 }
 
-/// Fluid within this fraction of Δx of a body's surface is pushed out to it when the scene is
-/// built (issue 5, item 3), and fluid inside a body is removed.
+/// A fluid particle kept closer than this fraction of Δx to a body's surface when the scene is
+/// built is pushed out to it (issue 5, item 3; see `SceneBuilder::cut_out_bodies`).
 pub const BODY_CLEARANCE: f64 = 0.5;
 /// Points per axis of the sub-lattice on which the part of a particle's cell outside a body
 /// is measured (8² in 2D, 8³ in 3D).
