@@ -1,5 +1,5 @@
 """What a body costs in the fluid (issue 5): the wedge water entry of
-``examples/wedge_entry_2d.py`` next to the same tank without the wedge, same particle count
+:mod:`floe.wedge` next to the same tank without the wedge, same particle count
 (to within the wedge's cut-out) and steps. A body's cost should follow its elements, not the
 number of fluid particles: the table gives particle-updates/s (particles × steps / wall second)
 of both runs and the body elements' share of the elements the fluid sees.
@@ -10,20 +10,10 @@ of both runs and the body elements' share of the elements the fluid sees.
 from __future__ import annotations
 
 import argparse
-import importlib.util
-import pathlib
 import time
 
 import floe
-
-EXAMPLE = pathlib.Path(__file__).resolve().parents[1] / "examples" / "wedge_entry_2d.py"
-
-
-def wedge_module():
-    spec = importlib.util.spec_from_file_location("wedge_entry_2d", EXAMPLE)
-    module = importlib.util.module_from_spec(spec)
-    spec.loader.exec_module(module)
-    return module
+from floe import wedge
 
 
 def timed(sim: floe.Simulation, steps: int) -> float:
@@ -40,14 +30,13 @@ def main() -> None:
     parser.add_argument("--steps", type=int, default=100)
     parser.add_argument("--threads", type=int, default=0)
     args = parser.parse_args()
-    w = wedge_module()
-    scene, wedge = w.wedge_scene(args.dx, args.threads)
+    scene, body = wedge.wedge_scene(args.dx, args.threads)
     with_body = scene.build()
-    plain = floe.Scene(2, args.dx, c0=w.C0, threads=args.threads)
-    plain.add_box_walls([0.0, 0.0], [w.TANK, w.DEPTH + 1.0])
-    plain.fill_box([0.0, 0.0], [w.TANK, w.DEPTH])
+    plain = floe.Scene(2, args.dx, c0=wedge.C0, threads=args.threads)
+    plain.add_box_walls([0.0, 0.0], [wedge.TANK, wedge.DEPTH + 1.0])
+    plain.fill_box([0.0, 0.0], [wedge.TANK, wedge.DEPTH])
     fluid_only = plain.build()
-    body_elements = with_body.body_elements(wedge)
+    body_elements = with_body.body_elements(body)
     n_body = body_elements.stop - body_elements.start
     rate_body = timed(with_body, args.steps)
     rate_plain = timed(fluid_only, args.steps)

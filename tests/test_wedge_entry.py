@@ -1,7 +1,7 @@
-"""Wedge water entry (thesis §6.3.1, issue 5): the case of ``examples/wedge_entry_2d.py`` at
-three resolutions. References: Newton's second law for the wedge (the impulse of the recorded
-hydraulic force plus that of gravity is its momentum change) and convergence of the force
-history under refinement."""
+"""Wedge water entry (thesis §6.3.1, issue 5): the case of :mod:`floe.wedge` at three
+resolutions, and the command line of ``examples/wedge_entry_2d.py``. References: Newton's
+second law for the wedge (the impulse of the recorded hydraulic force plus that of gravity is
+its momentum change) and convergence of the force history under refinement."""
 
 import importlib.util
 import pathlib
@@ -9,25 +9,19 @@ import pathlib
 import numpy as np
 import pytest
 
+from floe import wedge
+
 EXAMPLE = pathlib.Path(__file__).resolve().parents[1] / "examples" / "wedge_entry_2d.py"
 
 
-def load_example():
-    spec = importlib.util.spec_from_file_location("wedge_entry_2d", EXAMPLE)
-    module = importlib.util.module_from_spec(spec)
-    spec.loader.exec_module(module)
-    return module
-
-
 @pytest.mark.slow
-def test_wedge_entry_force_balances_the_momentum_and_converges(tmp_path):
+def test_wedge_entry_force_balances_the_momentum_and_converges():
     """Δx = 0.04, 0.02, 0.01 m (5,000 to 80,000 particles) to 0.025 s: at every resolution the
     impulse of the recorded force plus gravity's equals the wedge's momentum change within
     0.5% (the issue's bound; it holds to round-off since the record is each step's weighted
     stage load), the wedge was slowed (the force is upwards and large), and the L2 difference
     of the force histories between Δx and Δx/2 is smaller than between 2Δx and Δx (measured
     1860 and 2837 N/m; peaks 28.4, 29.6, 28.6 kN/m)."""
-    wedge = load_example()
     runs = {dx: wedge.run(dx) for dx in (0.04, 0.02, 0.01)}
     for dx, r in runs.items():
         balance = (r["impulse"] + r["gravity"] - r["change"]) / abs(r["change"])
@@ -45,9 +39,11 @@ def test_wedge_entry_force_balances_the_momentum_and_converges(tmp_path):
 
 def test_wedge_entry_example_writes_its_csv(tmp_path, monkeypatch):
     """The example's command line at a coarse Δx writes the force history as CSV."""
-    wedge = load_example()
+    spec = importlib.util.spec_from_file_location("wedge_entry_2d", EXAMPLE)
+    example = importlib.util.module_from_spec(spec)
+    spec.loader.exec_module(example)
     monkeypatch.setattr("sys.argv", ["wedge_entry_2d.py", "--dx", "0.08", "--out", str(tmp_path)])
-    wedge.main()
+    example.main()
     rows = np.loadtxt(tmp_path / "wedge_force_dx0.08.csv", delimiter=",", skiprows=1)
     assert rows.shape[1] == 2 and rows[-1, 0] == pytest.approx(wedge.DURATION)
     assert rows[:, 1].max() > 0.0

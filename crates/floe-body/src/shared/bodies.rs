@@ -8,7 +8,7 @@
 //! velocity, prescribed ones are set to their trajectory at the stage time.
 
 use super::body::{BodyState, RigidBody};
-use super::math::{combine_rotations, integrate_rotation, AngularVector, Vector};
+use super::math::{combine_rotations, integrate_rotation, rotation_log, AngularVector, FiniteAll, Vector};
 use super::motion::Motion;
 use rayon::prelude::*;
 
@@ -75,6 +75,16 @@ impl BodySet {
         for (b, s) in self.bodies.iter_mut().zip(&self.start) {
             b.state = *s;
         }
+    }
+
+    /// The first body whose position, orientation, velocity or angular velocity is not finite.
+    pub fn first_non_finite(&self) -> Option<usize> {
+        self.bodies.iter().position(|b| {
+            let s = &b.state;
+            !(s.com.iter().chain(s.velocity.iter()).all(|c| c.is_finite())
+                && rotation_log(&s.rotation).is_finite_all()
+                && s.angular_velocity.is_finite_all())
+        })
     }
 
     /// The state at the start of the current step.

@@ -623,7 +623,8 @@ impl FluidSolver {
     /// `2 ω_a (P*_ak − β_a P_ext,ak) G_ak/γ̂_a` and, with the semi-analytical walls, the part of its
     /// rate that is not its antisymmetric pair sum or a direct wall term (what the division by
     /// γ̂_a and the renormalisation add), shared among its elements in proportion to |G_ak|.
-    /// `element_pairs` lists the particles within reach of each element.
+    /// `element_pairs` lists the particles within reach of each element; `wall_pairs` is the
+    /// particle–element list the right-hand side was evaluated with (its factors are reused).
     pub fn element_loads(
         &self,
         particles: &Particles,
@@ -653,8 +654,13 @@ impl FluidSolver {
                 let mut load = Vector::zeros();
                 for &a in element_pairs.of(k - first) {
                     let a = a as usize;
-                    let xa = particles.position[a];
-                    let factor = self.wall_factor(&xa, k, elements);
+                    // The (a, k) slot of a's wall list, whose factor the right-hand side used;
+                    // an element not in a's list gave a nothing.
+                    let Some(position) = wall_pairs.of(a).iter().position(|&e| e as usize == k) else {
+                        continue;
+                    };
+                    let slot = wall_pairs.start(a) + position;
+                    let factor = self.wall_factors[slot];
                     let size = factor.norm();
                     if size == 0.0 {
                         continue;
@@ -662,7 +668,6 @@ impl FluidSolver {
                     let inv = self.inverse_fraction(a);
                     // size > 0, so a's wall weight is positive.
                     let renormalised = self.renormalised_inverse(a);
-                    let slot = wall_pairs.start(a) + wall_pairs.of(a).iter().position(|&e| e as usize == k).unwrap_or(0);
                     let (p_star, p_static) = self.wall_pressures(&ctx, a, k, slot, elements, renormalised.is_some());
                     let p_wall = match renormalised {
                         Some((_, blend)) => p_star - p_static * blend,

@@ -3,7 +3,6 @@
 //! every stage, and hard impulses act at the end of each step (§4.6). No SPH work is done.
 
 use crate::error::{FailureKind, StepError};
-use super::body::math::FiniteAll;
 use super::body::bodies::Load;
 use super::body::BodySet;
 use super::contact::{ContactRecord, ContactSettings, ContactSolver};
@@ -11,6 +10,19 @@ use floe_contact::MaterialTable;
 
 /// Stage coefficients `(a, b, c)`: `U ← a·Uⁿ + b·(U + Δt L(U))`, standing for time `tⁿ + c Δt`.
 pub(crate) const STAGES: [(f64, f64, f64); 3] = [(0.0, 1.0, 1.0), (0.75, 0.25, 0.5), (1.0 / 3.0, 2.0 / 3.0, 1.0)];
+
+/// The error for the first body whose state is not finite after step `step` from `time`.
+pub(crate) fn non_finite_body(bodies: &BodySet, step: u64, time: f64) -> Option<StepError> {
+    let i = bodies.first_non_finite()?;
+    let s = &bodies.bodies[i].state;
+    Some(StepError {
+        kind: FailureKind::BodyNonFinite,
+        particle: i as u32,
+        step,
+        time,
+        detail: format!("position {:?}, velocity {:?}", s.com.as_slice(), s.velocity.as_slice()),
+    })
+}
 
 /// A scene of bodies and contacts.
 pub struct DemSimulation {
@@ -137,21 +149,9 @@ impl DemSimulation {
         }
         let g = self.bodies.gravity.norm();
         self.contacts.end_of_step(&mut self.bodies.bodies, dt, g);
-        if let Some((i, body)) = self.bodies.bodies.iter().enumerate().find(|(_, b)| {
-            let s = &b.state;
-            !(s.com.iter().chain(s.velocity.iter()).all(|c| c.is_finite())
-                && super::body::math::rotation_log(&s.rotation).is_finite_all()
-                && s.angular_velocity.is_finite_all())
-        }) {
-            let detail = format!("position {:?}, velocity {:?}", body.state.com.as_slice(), body.state.velocity.as_slice());
+        if let Some(error) = non_finite_body(&self.bodies, self.steps, self.time) {
             self.bodies.restore_start();
-            return Err(StepError {
-                kind: FailureKind::BodyNonFinite,
-                particle: i as u32,
-                step: self.steps,
-                time: self.time,
-                detail,
-            });
+            return Err(error);
         }
         for (total, load) in self.impulses.iter_mut().zip(self.contacts.contact_loads()) {
             *total += load.force * dt;

@@ -1,14 +1,13 @@
 //! A running simulation: state, neighbour lists, the TVD RK3 step (METHOD-NOTES §7) and the
 //! checks that stop a run that goes wrong while keeping the last good state.
 
-use super::body::math::FiniteAll;
 use super::math::{moment, AngularVector, Matrix, Vector, DIM};
 use super::sph::elements::Elements;
 use super::sph::neighbours::{CellGrid, NeighbourList, PairNumbering};
 use super::sph::particles::{Derivatives, Particles};
 use super::sph::rhs::{FluidSolver, RhsSummary};
 use super::coupling::BodyCoupling;
-use super::dem::STAGES;
+use super::dem::{non_finite_body, STAGES};
 use crate::error::{FailureKind, StepError};
 use floe_sph::FluidConfig;
 use rayon::prelude::*;
@@ -145,7 +144,7 @@ impl Simulation {
     }
 
     /// Adds the bodies of `coupling`, whose elements must be the last of [`Simulation::elements`]
-    /// (see `SceneBuilder::add_bodies`); places them.
+    /// (see `SceneBuilder::set_bodies`); places them.
     pub fn attach_bodies(&mut self, coupling: BodyCoupling) -> Result<(), String> {
         if coupling.elements().end != self.elements.len() {
             return Err(format!(
@@ -352,9 +351,7 @@ impl Simulation {
         let time = self.time + c * dt;
         let coupling = self.coupling.as_mut().expect("bodies move");
         coupling.stage_loads(&hydraulic, stage, dt, b);
-        let loads = std::mem::take(&mut coupling.stage_loads);
-        coupling.bodies.stage(a, b, dt, &loads, time);
-        coupling.stage_loads = loads;
+        coupling.bodies.stage(a, b, dt, &coupling.stage_loads, time);
         coupling.place(&mut self.elements);
     }
 
@@ -426,21 +423,8 @@ impl Simulation {
         };
         let g = c.bodies.gravity.norm();
         c.contacts.end_of_step(&mut c.bodies.bodies, dt, g);
-        let bad = c.bodies.bodies.iter().position(|b| {
-            let s = &b.state;
-            !(s.com.iter().chain(s.velocity.iter()).all(|v| v.is_finite())
-                && super::body::math::rotation_log(&s.rotation).is_finite_all()
-                && s.angular_velocity.is_finite_all())
-        });
-        if let Some(i) = bad {
-            let s = c.bodies.bodies[i].state;
-            return Err(StepError {
-                kind: FailureKind::BodyNonFinite,
-                particle: i as u32,
-                step: self.step,
-                time: self.time,
-                detail: format!("body {i}: position {:?}, velocity {:?}", s.com.as_slice(), s.velocity.as_slice()),
-            });
+        if let Some(error) = non_finite_body(&c.bodies, self.step, self.time) {
+            return Err(error);
         }
         c.place(&mut self.elements);
         Ok(())
