@@ -5,7 +5,7 @@ load on their elements drives free bodies in the same Runge–Kutta stages as th
 References: Archimedes (a fixed body in still water feels ρ0 g V upwards and no torque about
 its centre when the body is symmetric); Newton's third law (the force the elements give the
 fluid is exactly minus the force on the body, so without walls and gravity the momentum of
-fluid plus body is conserved to round-off)."""
+fluid plus body is conserved to round-off: tested in a periodic box in test_periodic.py)."""
 
 import numpy as np
 import pytest
@@ -90,38 +90,6 @@ def test_fixed_body_in_still_water_feels_the_buoyancy_3d(shape):
     assert abs(force[2] / buoyancy - 1.0) < (0.005 if shape == "box" else 0.01)
     assert np.abs(force[:2]).max() < 0.01 * buoyancy
     assert np.abs(torque).max() < 0.01 * buoyancy * size
-
-
-def body_momentum(sim):
-    state = sim.bodies
-    return state["mass"][:, None] * state["velocity"]
-
-
-@pytest.mark.parametrize("dim", [2, 3])
-def test_fluid_and_free_body_exchange_momentum_exactly(dim):
-    """No walls, no gravity: a free square/cube of density 500 kg/m³ moving at 1 m/s into a
-    block of water moving at −0.5 m/s, 1000 steps (2D; 300 in 3D). The total momentum of fluid
-    plus body stays what it was to 1e-10 of the momentum that changed hands (the issue's
-    test asks for a periodic box; with no walls at all nothing else can take momentum)."""
-    dx = 0.02 if dim == 2 else 0.04
-    scene = floe.Scene(dim, dx, c0=20.0, gravity=[0.0] * dim)
-    lower, upper = np.zeros(dim), np.full(dim, 0.4)
-    axes = [np.arange(lo + 0.5 * dx, hi, dx) for lo, hi in zip(lower, upper, strict=True)]
-    grid = np.stack(np.meshgrid(*axes, indexing="ij"), axis=-1).reshape(-1, dim)
-    scene.add_fluid(grid, velocities=np.tile([-0.5] + [0.0] * (dim - 1), (len(grid), 1)))
-    start = np.full(dim, 0.2)
-    start[0] = -3.5 * dx - 0.1
-    body = scene.add_box([0.1] * dim, start, density=500.0, velocity=[1.0] + [0.0] * (dim - 1))
-    sim = scene.build()
-    p0 = sim.total_momentum() + body_momentum(sim)[body]
-    fluid0 = np.array(sim.total_momentum())
-    sim.steps(1000 if dim == 2 else 300)
-    fluid = np.array(sim.total_momentum())
-    total = fluid + body_momentum(sim)[body]
-    exchanged = np.abs(fluid - fluid0).max()
-    print(f"{dim}D: momentum exchanged {exchanged:.3e}, total drift {np.abs(total - p0).max():.2e}")
-    assert exchanged > 1e-3 * np.abs(fluid0).max()  # the body did hit the water
-    assert np.abs(total - p0).max() < 1e-10 * np.abs(p0).max()
 
 
 def test_bodies_read_out_and_move_their_elements():

@@ -111,3 +111,30 @@ def image_path(path, suffixes=IMAGE_SUFFIXES) -> str | None:
     if not os.path.isdir(folder):
         raise ValueError(f"path {path!r}: folder {folder!r} does not exist")
     return path
+
+
+def axis_names(dim: int) -> tuple[str, ...]:
+    """The axis names of a scene: x, z in 2D (the x–z plane), x, y, z in 3D."""
+    return ("x", "z") if dim == 2 else ("x", "y", "z")
+
+
+def periodic_axes(value, dim: int) -> list:
+    """Per axis, None or a (lo, hi) range with hi > lo, from a mapping of axis (name such as
+    ``"x"``, or index) to range, or ValueError naming the bad entry."""
+    if not isinstance(value, dict):
+        raise ValueError(f"periodic must map axes to (lo, hi) ranges, such as {{'x': (0.0, 1.0)}}, "
+                         f"got {value!r}")
+    names = axis_names(dim)
+    out = [None] * dim
+    for key, span in value.items():
+        if isinstance(key, str) and key in names:
+            axis = names.index(key)
+        elif isinstance(key, numbers.Integral) and not isinstance(key, bool) and 0 <= key < dim:
+            axis = int(key)
+        else:
+            raise ValueError(f"periodic: unknown axis {key!r} (axes are {', '.join(names)} or 0..{dim - 1})")
+        lo, hi = point(f"periodic range of axis {names[axis]}", span, 2)
+        if not hi > lo:
+            raise ValueError(f"periodic range of axis {names[axis]} must have hi > lo, got {span!r}")
+        out[axis] = (lo, hi)
+    return out

@@ -7,7 +7,7 @@ import numbers
 import numpy as np
 
 from floe import _core
-from floe._checks import _floats, choice, count, point, positive, real, rows
+from floe._checks import _floats, choice, count, periodic_axes, point, positive, real, rows
 from floe.bodies import BodyBuilder
 from floe.scenefile import SceneFileMixin, recorded
 from floe.simulation import Simulation
@@ -62,7 +62,17 @@ class Scene(BodyBuilder, SceneFileMixin):
         particles off walls in impacts (never acts in still water; default 0.1); 0 switches it
         off.
     domain : (lower, upper) bounds outside which a particle stops the run; default: the walls'
-        bounding box grown by 4h (no bounds when there are no walls).
+        bounding box grown by 4h (no bounds when there are no walls or some axis is
+        periodic). Not checked along periodic axes.
+    periodic : axes along which the scene wraps round, as ``{axis: (lo, hi)}`` with the axis
+        named (``"x"``, ``"z"`` in 2D; ``"x"``, ``"y"``, ``"z"`` in 3D) or numbered, e.g.
+        ``{"x": (0.0, 0.5)}`` for a channel periodic in x. Along a periodic axis fluid and
+        bodies leaving at one end come back at the other, and particles, walls and bodies
+        interact with each other's nearest images (so walls need not close the domain there:
+        lay a floor over exactly ``lo..hi``). Each period must be a whole number of spacings
+        ``dx`` (a fill over ``lo..hi`` then meets itself seamlessly) and at least 2.2 kernel
+        supports long. Contacts between two bodies are not detected across a periodic
+        boundary yet: a run in which two bodies come that close stops with an error.
     """
 
     @recorded
@@ -88,6 +98,7 @@ class Scene(BodyBuilder, SceneFileMixin):
         wall_contact: float = 0.1,
         walls: str = "consistent",
         gamma_floor: float = 0.6,
+        periodic=None,
     ):
         if isinstance(dim, bool) or dim not in (2, 3):
             raise ValueError(f"dim must be 2 or 3, got {dim!r}")
@@ -126,6 +137,7 @@ class Scene(BodyBuilder, SceneFileMixin):
             wall_contact=real("wall_contact", wall_contact, 0.0),
             walls=choice("walls", walls, WALLS),
             gamma_floor=real("gamma_floor", gamma_floor, 1e-3, 1.0),
+            periodic=None if periodic is None else periodic_axes(periodic, dim),
         )
         cls = _core.Scene2D if dim == 2 else _core.Scene3D
         self._core = cls(self.dx)

@@ -139,6 +139,8 @@ class Simulation(CheckpointMixin):
     c0 = property(lambda self: self._core.c0, doc="Speed of sound in use [m/s].")
     h = property(lambda self: self._core.h, doc="Smoothing length [m].")
     domain = property(lambda self: self._core.domain, doc="Domain bounds or None.")
+    periodic = property(lambda self: self._core.periodic,
+                        doc="Per axis, the periodic range (lo, hi), or None for an open axis.")
     positions = property(lambda self: self._core.positions, doc="(n, dim) positions [m].")
     velocities = property(lambda self: self._core.velocities, doc="(n, dim) velocities [m/s].")
     pressure = property(lambda self: self._core.pressure, doc="(n,) pressures [Pa].")

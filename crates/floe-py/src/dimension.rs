@@ -8,6 +8,7 @@ macro_rules! dimension_bindings {
             use crate::run::run_detached;
             use floe_math::$d::{vector_from_slice, Vector, DIM};
             use floe_sph::$d::elements::Elements;
+            use floe_sph::$d::periodic::Periodicity;
             use floe_sph::{GradientKind, KernelKind, Limiter, Order, RiemannKind, Transport, WallTreatment};
             use floe_step::$d::{SceneBuilder, Simulation};
             use numpy::{PyArray1, PyArray2, PyReadonlyArray1, PyReadonlyArray2};
@@ -56,7 +57,7 @@ macro_rules! dimension_bindings {
 
                 /// Sets every option at once (strings for the choices; `c0 = None` is automatic).
                 #[allow(clippy::too_many_arguments)]
-                #[pyo3(signature = (*, h_factor, kernel, c0, rho0, gamma, order, limiter, gradient, riemann, cfl, gravity, threads, domain, wall_reconstruction = 0.5, wall_contact = 0.05, walls = "consistent", gamma_floor = 0.6))]
+                #[pyo3(signature = (*, h_factor, kernel, c0, rho0, gamma, order, limiter, gradient, riemann, cfl, gravity, threads, domain, wall_reconstruction = 0.5, wall_contact = 0.05, walls = "consistent", gamma_floor = 0.6, periodic = None))]
                 fn configure(
                     &mut self,
                     h_factor: f64,
@@ -76,7 +77,21 @@ macro_rules! dimension_bindings {
                     wall_contact: f64,
                     walls: &str,
                     gamma_floor: f64,
+                    periodic: Option<Vec<Option<(f64, f64)>>>,
                 ) -> PyResult<()> {
+                    let periodic = match periodic {
+                        None => Periodicity::none(),
+                        Some(axes) => {
+                            if axes.len() != DIM {
+                                return Err(PyValueError::new_err(format!(
+                                    "periodic must give {DIM} axes (None or (lo, hi) each), got {}",
+                                    axes.len()
+                                )));
+                            }
+                            let axes: [Option<(f64, f64)>; DIM] = std::array::from_fn(|i| axes[i]);
+                            Periodicity::new(axes).map_err(PyValueError::new_err)?
+                        }
+                    };
                     let gravity = vector("gravity", &gravity)?;
                     let domain = match domain {
                         Some((lo, hi)) => Some((vector("domain lower", &lo)?, vector("domain upper", &hi)?)),
@@ -126,6 +141,7 @@ macro_rules! dimension_bindings {
                     b.gravity = gravity;
                     b.threads = threads;
                     b.domain = domain;
+                    b.periodic = periodic;
                     Ok(())
                 }
 
@@ -292,6 +308,11 @@ macro_rules! dimension_bindings {
                 #[getter]
                 fn domain(&self) -> Option<(Vec<f64>, Vec<f64>)> {
                     self.inner.domain.map(|(l, h)| (l.as_slice().to_vec(), h.as_slice().to_vec()))
+                }
+                /// Per axis, the periodic range (lo, hi) or None.
+                #[getter]
+                fn periodic(&self) -> Vec<Option<(f64, f64)>> {
+                    self.inner.periodicity().ranges().to_vec()
                 }
                 /// Positions (n, dim) [m].
                 #[getter]

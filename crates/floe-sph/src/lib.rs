@@ -37,6 +37,8 @@ macro_rules! dimension_modules {
         pub mod neighbours;
         #[path = "../shared/particles.rs"]
         pub mod particles;
+        #[path = "../shared/periodic.rs"]
+        pub mod periodic;
         #[path = "../shared/primitives.rs"]
         pub mod primitives;
         #[path = "../shared/rhs.rs"]

@@ -14,6 +14,9 @@ pub enum FailureKind {
     TimeStepCollapse,
     /// A rigid body's position, orientation or velocity became NaN or infinite.
     BodyNonFinite,
+    /// Two bodies came within reach of each other across a periodic boundary, where contacts
+    /// are not detected yet.
+    BodiesAcrossPeriod,
 }
 
 /// A failed step: what happened, to which particle (its creation id) or body (its index), at
@@ -40,8 +43,12 @@ impl fmt::Display for StepError {
             FailureKind::Escaped => "particle left the domain",
             FailureKind::TimeStepCollapse => "time step collapsed",
             FailureKind::BodyNonFinite => "non-finite body state",
+            FailureKind::BodiesAcrossPeriod => "bodies meet across a periodic boundary",
         };
-        let subject = if self.kind == FailureKind::BodyNonFinite { "body" } else { "particle" };
+        let subject = match self.kind {
+            FailureKind::BodyNonFinite | FailureKind::BodiesAcrossPeriod => "body",
+            _ => "particle",
+        };
         write!(
             f,
             "{what}: {subject} {} at step {} (t = {:.6e} s): {}; the state before this step is kept",

@@ -6,6 +6,7 @@ use super::gradient::Gradients;
 use super::kernel::Kernel;
 use super::math::{Matrix, Vector, DIM};
 use super::particles::Particles;
+use super::periodic::Periodicity;
 use super::primitives::Primitives;
 use crate::config::{Limiter, Order, RiemannKind};
 use crate::eos::Tait;
@@ -35,6 +36,8 @@ pub struct FluxContext<'a> {
     pub wall_contact_scale: f64,
     /// Range 0.2h of the near-wall contact pressure.
     pub wall_contact_range: f64,
+    /// The domain's periods: every separation is to the nearest image.
+    pub periodic: &'a Periodicity,
 }
 
 /// What particle i receives from particle j: `dm_i/dt` and `d(mu)_i/dt` contributions
@@ -89,7 +92,7 @@ impl FluxContext<'_> {
     #[inline]
     pub fn pair(&self, i: usize, j: usize) -> Option<PairFlux> {
         let x = &self.particles.position;
-        let dx = x[j] - x[i];
+        let dx = self.periodic.nearest(x[j] - x[i]);
         let r2 = dx.norm_squared();
         if r2 >= self.kernel.support_sq() || r2 == 0.0 {
             return None;
@@ -126,7 +129,7 @@ impl FluxContext<'_> {
         if self.order == Order::First {
             return (p.density[a], p.velocity[a]);
         }
-        let d = (target - self.particles.position[a]) * self.wall_reconstruction;
+        let d = self.periodic.nearest(target - self.particles.position[a]) * self.wall_reconstruction;
         let g: &Matrix = &self.grads.velocity[a];
         let rho = p.density[a] + self.grads.density[a].dot(&d);
         if rho > 0.0 {
@@ -164,7 +167,9 @@ impl FluxContext<'_> {
 
     #[inline]
     fn wall_star_pressure_of(&self, a: usize, k: usize, elements: &Elements, rho: f64, u: &Vector, approach: Option<&Vector>) -> f64 {
-        let normal = elements.facing_normal(k, &self.particles.position[a]);
+        // a's position relative to the element, to its image nearest the element.
+        let rel = self.periodic.nearest(self.particles.position[a] - elements.position[k]);
+        let normal = elements.facing_normal(k, &(elements.position[k] + rel));
         let e = approach.copied().unwrap_or(-normal);
         let un = u.dot(&e);
         let wall_un = elements.velocity[k].dot(&e);
@@ -177,7 +182,6 @@ impl FluxContext<'_> {
         // Contact pressure only for a particle whose foot lies on the element and which is
         // within the range of its plane (or slightly through it): never for a particle beside
         // another face of a convex body, which lies "behind" this face's plane.
-        let rel = self.particles.position[a] - elements.position[k];
         let d = rel.dot(&normal);
         let lateral = (rel - normal * d).norm();
         let half_extent = if DIM == 2 { 0.5 * elements.size[k] } else { 0.5 * std::f64::consts::SQRT_2 * elements.size[k].sqrt() };

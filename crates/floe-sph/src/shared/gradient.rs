@@ -6,6 +6,7 @@
 use super::kernel::Kernel;
 use super::math::{try_inverse, Matrix, Vector};
 use super::neighbours::NeighbourList;
+use super::periodic::Periodicity;
 use crate::config::GradientKind;
 use rayon::prelude::*;
 
@@ -32,7 +33,8 @@ pub struct Gradients {
 
 impl Gradients {
     /// Gradients of the scalar field `rho` and vector field `u` sampled at `position`, with
-    /// weights `volume` and the neighbour lists `pairs`.
+    /// weights `volume` and the neighbour lists `pairs` (separations to nearest images under
+    /// `periodic`).
     #[allow(clippy::too_many_arguments)]
     pub fn compute(
         &mut self,
@@ -43,6 +45,7 @@ impl Gradients {
         rho: &[f64],
         u: &[Vector],
         pairs: &NeighbourList,
+        periodic: &Periodicity,
     ) {
         let n = position.len();
         self.density.resize(n, Vector::zeros());
@@ -66,7 +69,7 @@ impl Gradients {
                 let mut value_sum = kernel.value(0.0) * volume[a];
                 for &b in pairs.of(a) {
                     let b = b as usize;
-                    let dx = position[b] - xa;
+                    let dx = periodic.nearest(position[b] - xa);
                     let grad = kernel.gradient(&(-dx)) * volume[b];
                     m += grad * dx.transpose();
                     sum += grad;
@@ -136,7 +139,7 @@ mod tests {
         let rho: Vec<f64> = x.iter().map(|p| 1000.0 + slope.dot(p)).collect();
         let u: Vec<Vector> = x.iter().map(|p| a * p + Vector::from_element(0.3)).collect();
         let mut g = Gradients::default();
-        g.compute(kind, &kernel, &x, &volume, &rho, &u, &pairs);
+        g.compute(kind, &kernel, &x, &volume, &rho, &u, &pairs, &Periodicity::none());
         let mut worst_rho: f64 = 0.0;
         let mut worst_u: f64 = 0.0;
         let mut interior = 0;

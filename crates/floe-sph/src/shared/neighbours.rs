@@ -3,18 +3,23 @@
 //! as the oracle of the tests.
 
 use super::math::{Vector, DIM};
+use super::periodic::Periodicity;
 use rayon::prelude::*;
 
-/// Points sorted into the cells of a uniform grid covering their bounding box.
+/// Points sorted into the cells of a uniform grid covering their bounding box (on a periodic
+/// axis: the period, in a whole number of cells, with the cells wrapping round).
 #[derive(Clone, Debug, Default)]
 pub struct CellGrid {
     origin: Vector,
-    inv_cell: f64,
+    /// Cells per metre along every axis.
+    inv_cell: Vector,
     dims: [usize; DIM],
     /// `start[c]..start[c+1]` indexes `items` for cell c.
     start: Vec<u32>,
     /// Point indices in cell order (stable within a cell).
     items: Vec<u32>,
+    /// The domain's periods: distances in [`NeighbourList::build`] are to nearest images.
+    periodic: Periodicity,
 }
 
 impl CellGrid {
@@ -22,16 +27,39 @@ impl CellGrid {
     /// the grid would have more than about 8 cells per point, the cells are enlarged (still
     /// correct, only slower): a particle that flies away must not exhaust memory.
     pub fn build(points: &[Vector], min_cell: f64) -> Self {
+        Self::build_periodic(points, min_cell, Periodicity::none())
+    }
+
+    /// [`CellGrid::build`] in a domain with the periods `periodic`: along a periodic axis the
+    /// grid covers the period and a point's neighbours are found across it (the caller makes
+    /// the period at least twice the search radius, so that one image of a point is in reach).
+    pub fn build_periodic(points: &[Vector], min_cell: f64, periodic: Periodicity) -> Self {
         let n = points.len();
         if n == 0 {
-            return Self { start: vec![0, 0], inv_cell: 1.0 / min_cell, dims: [1; DIM], ..Self::default() };
+            return Self {
+                start: vec![0, 0],
+                inv_cell: Vector::from_element(1.0 / min_cell),
+                dims: [1; DIM],
+                periodic,
+                ..Self::default()
+            };
         }
-        let (lo, hi) = bounding_box(points);
-        let extent = hi - lo;
+        let (mut lo, hi) = bounding_box(points);
+        let mut extent = hi - lo;
+        for i in 0..DIM {
+            if let Some((start, period)) = periodic.axis(i) {
+                lo[i] = start;
+                extent[i] = period;
+            }
+        }
+        let cells_along = |i: usize, cell: f64| match periodic.axis(i) {
+            Some((_, period)) => (period / cell).floor().max(1.0),
+            None => (extent[i] / cell).floor() + 1.0,
+        };
         let max_cells = (8 * n + 64) as f64;
         let mut cell = min_cell;
         loop {
-            let total: f64 = (0..DIM).map(|i| (extent[i] / cell).floor() + 1.0).product();
+            let total: f64 = (0..DIM).map(|i| cells_along(i, cell)).product();
             if total <= max_cells {
                 break;
             }
@@ -41,10 +69,14 @@ impl CellGrid {
             cell = min_cell;
         }
         let mut dims = [1usize; DIM];
+        let mut inv_cell = Vector::from_element(1.0 / cell);
         for (i, d) in dims.iter_mut().enumerate() {
-            *d = (extent[i] / cell).floor() as usize + 1;
+            *d = cells_along(i, cell) as usize;
+            if let Some((_, period)) = periodic.axis(i) {
+                inv_cell[i] = *d as f64 / period;
+            }
         }
-        let mut grid = Self { origin: lo, inv_cell: 1.0 / cell, dims, start: Vec::new(), items: Vec::new() };
+        let mut grid = Self { origin: lo, inv_cell, dims, start: Vec::new(), items: Vec::new(), periodic };
         let cells: Vec<u32> = points.par_iter().with_min_len(4096).map(|x| grid.linear(&grid.coords(x)) as u32).collect();
         let total: usize = dims.iter().product();
         let mut start = vec![0u32; total + 1];
@@ -70,12 +102,20 @@ impl CellGrid {
         &self.items
     }
 
+    /// The periods the grid was built with.
+    pub fn periodicity(&self) -> &Periodicity {
+        &self.periodic
+    }
+
     #[inline]
     fn coords(&self, x: &Vector) -> [isize; DIM] {
         let mut c = [0isize; DIM];
         for (i, ci) in c.iter_mut().enumerate() {
             // NaN maps to 0 and ±inf saturates: the caller's state check reports such points.
-            *ci = ((x[i] - self.origin[i]) * self.inv_cell).floor() as isize;
+            *ci = ((x[i] - self.origin[i]) * self.inv_cell[i]).floor() as isize;
+            if self.periodic.axis(i).is_some() {
+                *ci = ci.rem_euclid(self.dims[i] as isize);
+            }
         }
         c
     }
@@ -89,42 +129,70 @@ impl CellGrid {
         idx
     }
 
+    /// The runs of cells (first, last) to scan along `axis` around cell `c`: one run of up to
+    /// three cells, clipped to the grid on an open axis; on a periodic one the three cells
+    /// wrapped round (two runs at the ends), or every cell when there are fewer than three.
+    #[inline]
+    fn runs(&self, axis: usize, c: isize) -> ([(isize, isize); 2], usize) {
+        let last = self.dims[axis] as isize - 1;
+        if self.periodic.axis(axis).is_none() {
+            let (lo, hi) = (c.saturating_sub(1).max(0), c.saturating_add(1).min(last));
+            return ([(lo, hi), (0, -1)], usize::from(lo <= hi));
+        }
+        if last < 2 {
+            ([(0, last), (0, -1)], 1)
+        } else if c == 0 {
+            ([(0, 1), (last, last)], 2)
+        } else if c == last {
+            ([(0, 0), (last - 1, last)], 2)
+        } else {
+            ([(c - 1, c + 1), (0, -1)], 1)
+        }
+    }
+
     /// Calls `f` with every point of the 3^d cells around `x` (a superset of the points within
-    /// one cell size of `x`).
+    /// one cell size of `x`, or of its nearest images on periodic axes).
     #[inline]
     pub fn for_each_candidate(&self, x: &Vector, mut f: impl FnMut(u32)) {
         let c = self.coords(x);
-        let mut lo = [0isize; DIM];
-        let mut hi = [0isize; DIM];
-        for i in 0..DIM {
-            lo[i] = c[i].saturating_sub(1).max(0);
-            hi[i] = c[i].saturating_add(1).min(self.dims[i] as isize - 1);
-            if lo[i] > hi[i] {
-                return;
-            }
+        let runs: [([(isize, isize); 2], usize); DIM] = std::array::from_fn(|i| self.runs(i, c[i]));
+        if runs.iter().any(|r| r.1 == 0) {
+            return;
         }
-        let mut cur = lo;
+        // Odometer over (run, cell) of the axes above 0; along axis 0 each run is contiguous.
+        let mut run = [0usize; DIM];
+        let mut cur = [0isize; DIM];
+        for i in 1..DIM {
+            cur[i] = runs[i].0[0].0;
+        }
         loop {
-            // Scan the contiguous run of cells along axis 0 at once.
-            let mut first = cur;
-            first[0] = lo[0];
-            let mut last = cur;
-            last[0] = hi[0];
-            let (s, e) = (self.start[self.linear(&first)], self.start[self.linear(&last) + 1]);
-            for &j in &self.items[s as usize..e as usize] {
-                f(j);
+            for &(first0, last0) in &runs[0].0[..runs[0].1] {
+                let mut first = cur;
+                first[0] = first0;
+                let mut last = cur;
+                last[0] = last0;
+                let (s, e) = (self.start[self.linear(&first)], self.start[self.linear(&last) + 1]);
+                for &j in &self.items[s as usize..e as usize] {
+                    f(j);
+                }
             }
-            // Advance the higher axes (odometer).
             let mut axis = 1;
             loop {
                 if axis >= DIM {
                     return;
                 }
-                if cur[axis] < hi[axis] {
+                let (ranges, count) = runs[axis];
+                if cur[axis] < ranges[run[axis]].1 {
                     cur[axis] += 1;
                     break;
                 }
-                cur[axis] = lo[axis];
+                if run[axis] + 1 < count {
+                    run[axis] += 1;
+                    cur[axis] = ranges[run[axis]].0;
+                    break;
+                }
+                run[axis] = 0;
+                cur[axis] = ranges[0].0;
                 axis += 1;
             }
         }
@@ -151,16 +219,18 @@ pub struct NeighbourList {
 
 impl NeighbourList {
     /// Neighbours within `radius` of every query, found through `grid` (built over `points`
-    /// with a cell no smaller than `radius`). With `skip_self`, query `a` does not list point `a`
+    /// with a cell no smaller than `radius`; distances are to nearest images when the grid is
+    /// periodic). With `skip_self`, query `a` does not list point `a`
     /// (queries and points are then the same set).
     pub fn build(queries: &[Vector], points: &[Vector], grid: &CellGrid, radius: f64, skip_self: bool) -> Self {
         let r2 = radius * radius;
+        let periodic = grid.periodic;
         let scan = |a: usize, f: &mut dyn FnMut(u32)| {
             let xa = queries[a];
             grid.for_each_candidate(&xa, |j| {
                 // NaN distances are rejected too, so lists stay symmetric when a state has gone
                 // bad (the step check reports it).
-                let d2 = (points[j as usize] - xa).norm_squared();
+                let d2 = periodic.nearest(points[j as usize] - xa).norm_squared();
                 if (skip_self && j as usize == a) || d2.is_nan() || d2 >= r2 {
                     return;
                 }
@@ -311,12 +381,25 @@ impl PairNumbering {
 
 /// The O(N²) oracle: neighbours within `radius` of every query, in increasing index order.
 pub fn naive_neighbours(queries: &[Vector], points: &[Vector], radius: f64, skip_self: bool) -> Vec<Vec<u32>> {
+    naive_neighbours_periodic(queries, points, radius, skip_self, &Periodicity::none())
+}
+
+/// [`naive_neighbours`] with distances to nearest images under `periodic`.
+pub fn naive_neighbours_periodic(
+    queries: &[Vector],
+    points: &[Vector],
+    radius: f64,
+    skip_self: bool,
+    periodic: &Periodicity,
+) -> Vec<Vec<u32>> {
     queries
         .iter()
         .enumerate()
         .map(|(a, xa)| {
             (0..points.len() as u32)
-                .filter(|&j| !(skip_self && j as usize == a) && (points[j as usize] - xa).norm_squared() < radius * radius)
+                .filter(|&j| {
+                    !(skip_self && j as usize == a) && periodic.nearest(points[j as usize] - xa).norm_squared() < radius * radius
+                })
                 .collect()
         })
         .collect()
@@ -399,6 +482,33 @@ mod tests {
             let mut got = list.of(a).to_vec();
             got.sort_unstable();
             assert_eq!(&got, expected, "query {a}");
+        }
+    }
+
+    #[test]
+    fn periodic_grid_search_equals_naive_periodic_search() {
+        // A box periodic along x (3 units over 10, 4 and 2 cells) and, in a second case,
+        // along every axis; points a little outside the period (lists are reused while
+        // particles drift) are found through their wrapped cells.
+        for (radius, all_axes) in [(0.29, false), (0.7, false), (1.2, true), (0.45, true)] {
+            let mut axes = [None; DIM];
+            axes[0] = Some((0.0, 3.0));
+            if all_axes {
+                axes = [Some((0.0, 3.0)); DIM];
+            }
+            let periodic = Periodicity::new(axes).unwrap();
+            let mut pts = cloud(500, 13);
+            pts[0][0] = -0.05;
+            pts[1][0] = 3.04;
+            let grid = CellGrid::build_periodic(&pts, radius, periodic);
+            let list = NeighbourList::build(&pts, &pts, &grid, radius, true);
+            let oracle = naive_neighbours_periodic(&pts, &pts, radius, true, &periodic);
+            let mut across = 0;
+            for (a, expected) in oracle.iter().enumerate() {
+                assert_eq!(list.of(a), &expected[..], "particle {a}, radius {radius}");
+                across += expected.iter().filter(|&&b| (pts[b as usize] - pts[a]).norm() >= radius).count();
+            }
+            assert!(across > 0, "some pairs must be found across the period");
         }
     }
 }

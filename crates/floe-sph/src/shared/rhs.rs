@@ -9,6 +9,7 @@ use super::kernel::Kernel;
 use super::math::{Matrix, Vector};
 use super::neighbours::{split_by_offsets, NeighbourList, PairNumbering};
 use super::particles::{Derivatives, Particles};
+use super::periodic::Periodicity;
 use super::primitives::Primitives;
 use super::wall_fraction::{wall_gradient, wall_terms};
 use crate::config::{FluidConfig, Order, WallTreatment};
@@ -67,6 +68,9 @@ pub struct FluidSolver {
     pub eos: Tait,
     /// Gravity g [m/s²].
     pub gravity: Vector,
+    /// The domain's periods (none by default): pairs and particle–element terms are taken
+    /// between nearest images.
+    pub periodic: Periodicity,
     /// Primitive variables of the last prepared state.
     pub prims: Primitives,
     /// Gradients of the last prepared state.
@@ -198,6 +202,7 @@ impl FluidSolver {
             kernel,
             eos,
             gravity,
+            periodic: Periodicity::none(),
             prims: Primitives::default(),
             grads: Gradients::default(),
             gamma: Vec::new(),
@@ -226,6 +231,7 @@ impl FluidSolver {
                 &self.prims.density,
                 &self.prims.velocity,
                 pairs,
+                &self.periodic,
             );
         }
         let mut gamma = std::mem::take(&mut self.gamma);
@@ -241,10 +247,10 @@ impl FluidSolver {
                 .for_each(|((start, end, factor), (_, _, gamma))| {
                     let mut k = 0;
                     for a in start..end {
-                        let xa = particles.position[a];
                         let mut cut = 0.0;
                         for &e in wall_pairs.of(a) {
                             let e = e as usize;
+                            let xa = this.periodic.image_near(&elements.position[e], &particles.position[a]);
                             if consistent {
                                 let n = elements.facing_normal(e, &xa);
                                 let (p, s) = (&elements.position[e], elements.size[e]);
@@ -297,7 +303,7 @@ impl FluidSolver {
             let xa = positions[a];
             let nearest = pairs.of(a).iter().fold(own[a], |m, &b| {
                 let b = b as usize;
-                if (positions[b] - xa).norm_squared() < reach_sq { m.min(own[b]) } else { m }
+                if self.periodic.nearest(positions[b] - xa).norm_squared() < reach_sq { m.min(own[b]) } else { m }
             });
             *out = own[a] + share * (nearest - own[a]);
         });
@@ -325,16 +331,17 @@ impl FluidSolver {
         approach.resize(wall_pairs.total(), Vector::zeros());
         let factors = &self.wall_factors;
         let same_face = SAME_FACE_ANGLE.cos();
+        let periodic = &self.periodic;
         split_by_offsets(&mut approach, wall_pairs.offsets()).into_par_iter().for_each(|(start, end, out)| {
             let mut slot = 0;
             for (a, xa) in positions.iter().enumerate().take(end).skip(start) {
                 let list = wall_pairs.of(a);
                 let base = wall_pairs.start(a);
                 for &k in list {
-                    let nk = elements.facing_normal(k as usize, xa);
+                    let nk = elements.facing_normal(k as usize, &periodic.image_near(&elements.position[k as usize], xa));
                     let mut sum = Vector::zeros();
                     for (j, &e) in list.iter().enumerate() {
-                        let nj = elements.facing_normal(e as usize, xa);
+                        let nj = elements.facing_normal(e as usize, &periodic.image_near(&elements.position[e as usize], xa));
                         if nj.dot(&nk) > same_face {
                             sum += nj * factors[base + j].norm();
                         }
@@ -361,11 +368,12 @@ impl FluidSolver {
             wall_reconstruction: self.config.wall_reconstruction,
             wall_contact_scale: self.config.wall_contact * self.config.rho0 * self.config.c0 * self.config.c0,
             wall_contact_range: 0.2 * self.kernel.h,
+            periodic: &self.periodic,
         }
     }
 
     /// The geometric wall factor of particle a and element k: `G_ak` (consistent walls) or
-    /// `s_k W_ak n_k` (conservative walls, eq. 3.70).
+    /// `s_k W_ak n_k` (conservative walls, eq. 3.70), with `xa` a's image nearest the element.
     #[inline]
     fn wall_factor(&self, xa: &Vector, k: usize, elements: &Elements) -> Vector {
         let n = elements.facing_normal(k, xa);
@@ -384,7 +392,7 @@ impl FluidSolver {
         for (slot, &b) in pairs.of(a).iter().enumerate() {
             let c = pair_pressure[numbering.pair_of(pairs, a, slot).0];
             if c != 0.0 {
-                force -= self.kernel.gradient(&(xa - particles.position[b as usize])) * c;
+                force -= self.kernel.gradient(&self.periodic.nearest(xa - particles.position[b as usize])) * c;
             }
         }
         force

@@ -6,6 +6,7 @@ use super::simulation::{Simulation, WallInfo};
 use super::sph::elements::Elements;
 use super::sph::neighbours::bounding_box;
 use super::sph::particles::Particles;
+use super::sph::periodic::Periodicity;
 use super::body::BodySet;
 use super::contact::{ContactSettings, ContactSolver};
 use super::coupling::BodyCoupling;
@@ -24,11 +25,16 @@ pub struct SceneBuilder {
     pub c0: Option<f64>,
     /// Gravity [m/s²]; default −9.81 along the last (vertical) axis.
     pub gravity: Vector,
-    /// Domain bounds; a particle outside them stops the run. None: the walls' bounding box
-    /// enlarged by two kernel supports (unbounded when there are no walls).
+    /// Domain bounds; a particle outside them stops the run (not checked along periodic
+    /// axes). None: the walls' bounding box enlarged by two kernel supports (unbounded when
+    /// there are no walls or some axis is periodic).
     pub domain: Option<(Vector, Vector)>,
     /// Worker threads (0: one per core).
     pub threads: usize,
+    /// Periodic axes (none by default): along each, the fluid, the walls and the bodies wrap
+    /// round the period, which must be a whole number of particle spacings (so that lattice
+    /// fills meet seamlessly) and at least twice the neighbour-search radius.
+    pub periodic: Periodicity,
     particles: Particles,
     fills: Vec<(Range<usize>, f64)>,
     elements: Elements,
@@ -55,6 +61,7 @@ impl SceneBuilder {
             gravity,
             domain: None,
             threads: 0,
+            periodic: Periodicity::none(),
             particles: Particles::default(),
             fills: Vec::new(),
             elements: Elements::default(),
@@ -191,10 +198,14 @@ impl SceneBuilder {
             None => return Err("c0 must be given when there is no gravity (no fill depth to scale it from)".into()),
         };
         self.config.validate()?;
-        if !self.elements.is_empty() {
+        self.check_periods()?;
+        let periodic = self.periodic;
+        let open = |i: usize| periodic.axis(i).is_none();
+        // Walls close a tank, not a periodic domain (a periodic channel may have a floor only).
+        if !self.elements.is_empty() && !periodic.any() {
             let (lo, hi) = bounding_box(&self.elements.position);
             for (a, p) in self.particles.position.iter().enumerate() {
-                if (0..DIM).any(|i| p[i] < lo[i] - 1e-9 || p[i] > hi[i] + 1e-9) {
+                if (0..DIM).any(|i| open(i) && (p[i] < lo[i] - 1e-9 || p[i] > hi[i] + 1e-9)) {
                     return Err(format!(
                         "fluid particle {a} at {:?} lies outside every wall (walls span {:?} to {:?})",
                         p.as_slice(),
@@ -208,20 +219,25 @@ impl SceneBuilder {
             check_box("domain", lo, hi)?;
         }
         let domain = self.domain.or_else(|| {
-            (!self.elements.is_empty()).then(|| {
+            (!self.elements.is_empty() && !periodic.any()).then(|| {
                 let (lo, hi) = bounding_box(&self.elements.position);
                 let margin = Vector::from_element(4.0 * self.config.h());
                 (lo - margin, hi + margin)
             })
         });
         if let Some((lo, hi)) = &domain {
-            if let Some(a) = self.particles.position.iter().position(|p| (0..DIM).any(|i| p[i] < lo[i] || p[i] > hi[i])) {
+            if let Some(a) =
+                self.particles.position.iter().position(|p| (0..DIM).any(|i| open(i) && (p[i] < lo[i] || p[i] > hi[i])))
+            {
                 return Err(format!("fluid particle {a} at {:?} lies outside the domain", self.particles.position[a].as_slice()));
             }
         }
         let coupling = match self.bodies.take() {
             Some((mut bodies, materials, settings)) => {
                 bodies.gravity = self.gravity;
+                for body in &mut bodies.bodies {
+                    body.state.com = periodic.wrap(&body.state.com);
+                }
                 let contacts = ContactSolver::new(materials, settings, &bodies)?;
                 Some(self.add_body_elements(bodies, contacts)?)
             }
@@ -248,12 +264,47 @@ impl SceneBuilder {
             self.particles.permute(&kept);
             self.particles.id = (0..kept.len() as u32).collect();
         }
-        let mut sim =
-            Simulation::new(self.config, self.gravity, domain, self.threads, self.particles, self.elements, self.walls)?;
+        for x in &mut self.particles.position {
+            *x = periodic.wrap(x);
+        }
+        if let Some((i, j)) = coupling.as_ref().and_then(|c| c.pair_across_period(&periodic)) {
+            return Err(format!(
+                "bodies {i} and {j} are within reach of each other across a periodic boundary, where contacts are \
+                 not detected yet: keep bodies that may touch away from the periodic boundaries"
+            ));
+        }
+        let mut sim = Simulation::new(
+            self.config,
+            self.gravity,
+            domain,
+            periodic,
+            self.threads,
+            self.particles,
+            self.elements,
+            self.walls,
+        )?;
         if let Some(c) = coupling {
             sim.attach_bodies(c)?;
         }
         Ok(sim)
+    }
+
+    /// Every period must be a whole number of particle spacings: a lattice fill across it then
+    /// meets its own image at the seam at spacing Δx, not with a gap or an overlap.
+    fn check_periods(&self) -> Result<(), String> {
+        let dx = self.config.dx;
+        for axis in 0..DIM {
+            if let Some((_, period)) = self.periodic.axis(axis) {
+                let cells = period / dx;
+                if (cells - cells.round()).abs() > 1e-6 * cells.max(1.0) {
+                    return Err(format!(
+                        "the period {period} m along axis {axis} is not a whole number of particle spacings \
+                         (dx = {dx} m, {cells:.4} spacings): the fluid would have a gap or an overlap at the seam"
+                    ));
+                }
+            }
+        }
+        Ok(())
     }
 
     /// Lays boundary elements at spacing Δx over every body with a volume, appends them (as
@@ -304,6 +355,7 @@ impl SceneBuilder {
             }
             let (origin, rotation) = (body.origin(), body.state.rotation);
             let (lo, hi) = body.shape.aabb(&origin, &rotation);
+            let periodic = self.periodic;
             let outside_part = |x: &Vector| -> f64 {
                 let (inside, nearest) = body.shape.project_point(&origin, &rotation, x);
                 if (x - nearest).norm() > half_diagonal {
@@ -337,6 +389,8 @@ impl SceneBuilder {
             // (outside part, particle) of every particle whose cell the surface may cut.
             let mut cut: Vec<(f64, usize)> = Vec::new();
             for (a, x) in self.particles.position.iter().enumerate() {
+                // Across a periodic boundary the particle's image nearest the body counts.
+                let x = &periodic.image_near(&body.state.com, x);
                 if removed[a] || (0..DIM).any(|d| x[d] < lo[d] - dx || x[d] > hi[d] + dx) {
                     continue;
                 }
@@ -351,7 +405,8 @@ impl SceneBuilder {
                 removed[a] = true;
             }
             for &(_, a) in &cut[..keep.min(cut.len())] {
-                let x = &mut self.particles.position[a];
+                let mut image = periodic.image_near(&body.state.com, &self.particles.position[a]);
+                let x = &mut image;
                 let (inside, nearest) = body.shape.project_point(&origin, &rotation, x);
                 let away = *x - nearest;
                 let distance = away.norm();
@@ -372,6 +427,7 @@ impl SceneBuilder {
                 } else if distance < clearance {
                     *x = nearest + away * (clearance / distance);
                 }
+                self.particles.position[a] = image;
             }
         }
         removed

@@ -5,6 +5,7 @@ use super::math::{moment, AngularVector, Matrix, Vector, DIM};
 use super::sph::elements::Elements;
 use super::sph::neighbours::{CellGrid, NeighbourList, PairNumbering};
 use super::sph::particles::{Derivatives, Particles};
+use super::sph::periodic::Periodicity;
 use super::sph::rhs::{FluidSolver, RhsSummary};
 use super::coupling::BodyCoupling;
 use super::dem::{non_finite_body, STAGES};
@@ -55,7 +56,7 @@ pub struct Simulation {
     pub last_dt: f64,
     /// Smallest time step allowed before the run is stopped [s].
     pub min_dt: f64,
-    /// Domain bounds (None: unbounded).
+    /// Domain bounds (None: unbounded); not checked along periodic axes.
     pub domain: Option<(Vector, Vector)>,
     pool: std::sync::Arc<rayon::ThreadPool>,
     threads: usize,
@@ -94,11 +95,14 @@ enum Rebuild {
 }
 
 impl Simulation {
-    /// A simulation of `particles` between `elements`; see [`super::SceneBuilder`].
+    /// A simulation of `particles` between `elements` in a domain with the periods `periodic`
+    /// (each at least twice the neighbour-search radius); see [`super::SceneBuilder`].
+    #[allow(clippy::too_many_arguments)]
     pub fn new(
         config: FluidConfig,
         gravity: Vector,
         domain: Option<(Vector, Vector)>,
+        periodic: Periodicity,
         threads: usize,
         particles: Particles,
         elements: Elements,
@@ -111,7 +115,20 @@ impl Simulation {
             .map_err(|e| format!("cannot start {threads} threads: {e}"))?;
         let threads = pool.current_num_threads();
         let pool = std::sync::Arc::new(pool);
-        let solver = FluidSolver::new(config, gravity);
+        let mut solver = FluidSolver::new(config, gravity);
+        solver.periodic = periodic;
+        let radius = solver.kernel.support * (1.0 + SKIN);
+        for axis in 0..DIM {
+            if let Some((_, period)) = periodic.axis(axis) {
+                if period < 2.0 * radius {
+                    return Err(format!(
+                        "the period {period} m along axis {axis} is shorter than twice the neighbour search radius \
+                         ({:.4} m, 2.2 kernel supports): a particle would meet two images of a neighbour",
+                        2.0 * radius
+                    ));
+                }
+            }
+        }
         let min_dt = 1e-4 * solver.config.cfl * solver.kernel.h / solver.config.c0;
         let sim = Self {
             solver,
@@ -168,10 +185,20 @@ impl Simulation {
         self.solver.kernel.support * (1.0 + SKIN)
     }
 
+    /// The domain's periods.
+    pub fn periodicity(&self) -> &Periodicity {
+        &self.solver.periodic
+    }
+
+    /// A cell grid of `points` for the neighbour search, periodic where the domain is.
+    fn grid(&self, points: &[Vector]) -> CellGrid {
+        CellGrid::build_periodic(points, self.list_radius(), self.solver.periodic)
+    }
+
     /// Reorders the particles along the cell grid and rebuilds both neighbour lists.
     fn rebuild_lists(&mut self, reorder: bool) {
         if reorder {
-            let grid = CellGrid::build(&self.particles.position, self.list_radius());
+            let grid = self.grid(&self.particles.position);
             let order = grid.cell_order().to_vec();
             self.particles.permute(&order);
         }
@@ -184,7 +211,7 @@ impl Simulation {
     /// or a checkpoint's), which become the lists' reference.
     pub(crate) fn build_lists_at(&mut self, origin: Vec<Vector>) {
         let radius = self.list_radius();
-        let grid = CellGrid::build(&origin, radius);
+        let grid = self.grid(&origin);
         self.pairs = NeighbourList::build(&origin, &origin, &grid, radius, true);
         self.numbering = PairNumbering::new(&self.pairs);
         self.build_wall_lists(&origin, &grid);
@@ -196,9 +223,9 @@ impl Simulation {
     fn build_wall_lists(&mut self, x: &[Vector], grid: &CellGrid) {
         let radius = self.list_radius();
         self.wall_pairs = if self.elements.is_empty() {
-            NeighbourList::build(x, &[], &CellGrid::build(&[], radius), radius, false)
+            NeighbourList::build(x, &[], &self.grid(&[]), radius, false)
         } else {
-            let egrid = CellGrid::build(&self.elements.position, radius);
+            let egrid = self.grid(&self.elements.position);
             NeighbourList::build(x, &self.elements.position, &egrid, radius, false)
         };
         if let Some(c) = &self.coupling {
@@ -216,7 +243,7 @@ impl Simulation {
     /// Rebuilds only the particle–element lists at the particles' current positions (bodies
     /// moved, the particle pairs are still valid).
     fn rebuild_wall_lists(&mut self) {
-        let grid = CellGrid::build(&self.particles.position, self.list_radius());
+        let grid = self.grid(&self.particles.position);
         let x = std::mem::take(&mut self.particles.position);
         self.build_wall_lists(&x, &grid);
         self.particles.position = x;
@@ -242,8 +269,12 @@ impl Simulation {
     /// costs a rebuild of its walls' lists, not of every pair.
     fn lists_to_rebuild(&self, state: &Particles) -> Rebuild {
         let limit = 0.5 * SKIN * self.solver.kernel.support;
+        let periodic = &self.solver.periodic;
         let farthest = |now: &[Vector], then: &[Vector]| {
-            now.par_iter().zip(then.par_iter()).map(|(x, x0)| (x - x0).norm_squared()).reduce(|| 0.0, f64::max)
+            now.par_iter()
+                .zip(then.par_iter())
+                .map(|(x, x0)| periodic.nearest(x - x0).norm_squared())
+                .reduce(|| 0.0, f64::max)
         };
         if self.list_origin.len() != state.len() || farthest(&state.position, &self.list_origin) >= limit * limit {
             return Rebuild::All;
@@ -410,9 +441,26 @@ impl Simulation {
         }
         self.end_body_step(dt)?;
         self.stage[0] = std::mem::replace(&mut self.particles, next);
+        self.wrap_into_period();
         self.time += dt;
         self.last_dt = dt;
         Ok(dt)
+    }
+
+    /// Wraps the particles (and bodies) that left the period back into it, between steps, so
+    /// that the stages of a step combine positions of one image; the neighbour lists stay
+    /// valid (their distances are to nearest images).
+    fn wrap_into_period(&mut self) {
+        let periodic = self.solver.periodic;
+        if !periodic.any() {
+            return;
+        }
+        self.particles.position.par_iter_mut().for_each(|x| *x = periodic.wrap(x));
+        if let Some(c) = self.coupling.as_mut().filter(|c| c.moving) {
+            if c.wrap_bodies(&periodic) {
+                c.place(&mut self.elements);
+            }
+        }
     }
 
     /// Hard contact impulses at the end of a step (§4.6) and the check that every body state is
@@ -425,6 +473,18 @@ impl Simulation {
         c.contacts.end_of_step(&mut c.bodies.bodies, dt, g);
         if let Some(error) = non_finite_body(&c.bodies, self.step, self.time) {
             return Err(error);
+        }
+        if let Some((i, j)) = c.pair_across_period(&self.solver.periodic) {
+            return Err(StepError {
+                kind: FailureKind::BodiesAcrossPeriod,
+                particle: i as u32,
+                step: self.step,
+                time: self.time,
+                detail: format!(
+                    "bodies {i} and {j} are within reach of each other only across a periodic boundary, where \
+                     contacts are not detected yet (keep bodies that may touch away from the periodic boundaries)"
+                ),
+            });
         }
         c.place(&mut self.elements);
         Ok(())
@@ -488,9 +548,12 @@ impl Simulation {
             });
         }
         if let Some((lo, hi)) = &self.domain {
-            let out = (0..state.len())
-                .into_par_iter()
-                .find_first(|&a| (0..DIM).any(|i| state.position[a][i] < lo[i] || state.position[a][i] > hi[i]));
+            let periodic = &self.solver.periodic;
+            let out = (0..state.len()).into_par_iter().find_first(|&a| {
+                (0..DIM).any(|i| {
+                    periodic.axis(i).is_none() && (state.position[a][i] < lo[i] || state.position[a][i] > hi[i])
+                })
+            });
             if let Some(a) = out {
                 return Err(StepError {
                     kind: FailureKind::Escaped,
@@ -565,7 +628,7 @@ impl Simulation {
         self.with_own_lists(|sim| {
             sim.evaluate(None);
             let radius = sim.list_radius();
-            let grid = CellGrid::build(&sim.particles.position, radius);
+            let grid = sim.grid(&sim.particles.position);
             let element_pairs =
                 NeighbourList::build(&sim.elements.position, &sim.particles.position, &grid, radius, false);
             sim.solver.element_loads(&sim.particles, &sim.elements, &element_pairs, &sim.wall_pairs)

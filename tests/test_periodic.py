@@ -1,0 +1,146 @@
+"""Periodic boundaries (issue 5, item 4): along a periodic axis the fluid and the bodies wrap
+round, and particles, walls and bodies interact with each other's nearest images.
+
+References: a uniform stream over a flat, frictionless floor is a steady solution of the Euler
+equations (Galilean invariance of hydrostatics), so in a channel periodic along the stream it
+must stay uniform and level, with its mass exact and its momentum along the stream unchanged
+up to what the floor takes; Newton's third law for the momentum of fluid plus body in a fully
+periodic box (nothing else can take momentum)."""
+
+import numpy as np
+import pytest
+from conftest import G
+
+import floe
+
+
+def lattice(lower, upper, dx):
+    """Cell centres of the lattice of spacing dx filling the box lower–upper."""
+    axes = [np.arange(lo + 0.5 * dx, hi - 0.25 * dx, dx) for lo, hi in zip(lower, upper, strict=True)]
+    return np.stack(np.meshgrid(*axes, indexing="ij"), axis=-1).reshape(-1, len(lower))
+
+
+def floor_elements(length, dx, dim):
+    """Boundary elements of a floor z = 0 over exactly the period [0, length] (per horizontal
+    axis), one per lattice cell, normals up."""
+    centres = lattice([0.0] * (dim - 1), [length] * (dim - 1), dx)
+    positions = np.hstack([centres, np.zeros((len(centres), 1))])
+    normals = np.tile([0.0] * (dim - 1) + [1.0], (len(centres), 1))
+    return positions, normals, np.full(len(centres), dx ** (dim - 1))
+
+
+@pytest.mark.parametrize("dim", [2, 3])
+def test_uniform_stream_in_a_periodic_channel_stays_uniform_and_level(dim):
+    """A layer of water 0.1 m deep streaming at 0.5 m/s over a floor, periodic along the
+    horizontal axes (0.2 m in 2D, 0.1 m in 3D), Δx = H/10, until every particle has gone round
+    the period twice (0.8 s, 0.4 s).
+    The stream stays uniform (largest deviation of the horizontal velocity under 0.1% of
+    √(gH)), the surface level within 0.1 Δx, the mass exact, the momentum along the stream
+    within 1e-5 of itself (the floor's semi-analytical terms may take a little), and every
+    particle travels u·t (so it did cross the periodic boundary, twice)."""
+    depth, length, speed = 0.1, (0.2 if dim == 2 else 0.1), 0.5
+    duration = 2 * length / speed
+    dx = depth / 10
+    scene = floe.Scene(dim, dx, periodic={axis: (0.0, length) for axis in range(dim - 1)})
+    scene.add_wall_elements(*floor_elements(length, dx, dim), name="floor")
+    points = lattice([0.0] * dim, [length] * (dim - 1) + [depth], dx)
+    stream = np.zeros(dim)
+    stream[0] = speed
+    scene.add_fluid(points, velocities=np.tile(stream, (len(points), 1)))
+    sim = scene.build()
+    assert sim.periodic == [(0.0, length)] * (dim - 1) + [None]
+    start = dict(zip(sim.ids, sim.positions, strict=True))
+    mass0, momentum0 = sim.total_mass(), sim.total_momentum()[0]
+    sim.run(duration)
+    x, u = sim.positions, sim.velocities
+    scale = np.sqrt(G * depth)
+    deviation = np.abs(u[:, : dim - 1] - stream[: dim - 1]).max() / scale
+    columns = np.floor(x[:, : dim - 1] / dx).astype(int) @ (1000 ** np.arange(dim - 1))
+    tops = np.array([x[columns == c, dim - 1].max() for c in np.unique(columns)])
+    travel = np.array([x[i, 0] - start[pid][0] for i, pid in enumerate(sim.ids)])
+    wrapped = np.mod(travel - speed * duration + 0.5 * length, length) - 0.5 * length
+    change = sim.total_momentum()[0] / momentum0 - 1
+    print(f"{dim}D: velocity deviation {deviation:.2e} √(gH), surface spread {np.ptp(tops) / dx:.4f} Δx, "
+          f"momentum change {change:.2e}, travel error {np.abs(wrapped).max():.2e} m")
+    assert deviation < 1e-3
+    assert np.ptp(tops) < 0.1 * dx
+    assert abs(sim.total_mass() / mass0 - 1.0) < 1e-12
+    assert abs(change) < 1e-5
+    assert np.abs(wrapped).max() < 0.01 * dx
+    assert x[:, 0].min() >= 0.0 and x[:, 0].max() < length
+
+
+@pytest.mark.parametrize("dim", [2, 3])
+def test_fluid_and_free_body_in_a_periodic_box_conserve_momentum(dim):
+    """The issue's momentum test: a box periodic along every axis (0.4 m), no walls, no
+    gravity, water streaming at −0.5 m/s and a free square/cube of 500 kg/m³ (size 0.12 m)
+    started at (1, 0.3) m/s next to the periodic boundary, 1000 steps (2D; 300 in 3D): the
+    body crosses the boundary (2D) and the total momentum of fluid plus body stays what it was
+    to 1e-10 of itself."""
+    dx = 0.02 if dim == 2 else 0.04
+    length = 0.4
+    periodic = {axis: (0.0, length) for axis in range(dim)}
+    scene = floe.Scene(dim, dx, c0=20.0, gravity=[0.0] * dim, periodic=periodic)
+    points = lattice([0.0] * dim, [length] * dim, dx)
+    scene.add_fluid(points, velocities=np.tile([-0.5] + [0.0] * (dim - 1), (len(points), 1)))
+    start = np.full(dim, 0.2)
+    start[0] = 0.36
+    velocity = [1.0, 0.3] + [0.0] * (dim - 2)
+    body = scene.add_box([0.06] * dim, start, density=500.0, velocity=velocity)
+    sim = scene.build()
+
+    def body_momentum():
+        state = sim.bodies
+        return state["mass"][body] * state["velocity"][body]
+
+    total0 = sim.total_momentum() + body_momentum()
+    fluid0 = np.array(sim.total_momentum())
+    sim.steps(1000 if dim == 2 else 300)
+    fluid = np.array(sim.total_momentum())
+    drift = np.abs(fluid + body_momentum() - total0).max() / np.abs(total0).max()
+    com = sim.bodies["com"][body]
+    print(f"{dim}D: exchanged {np.abs(fluid - fluid0).max():.3e}, drift {drift:.2e}, body at {com}")
+    assert np.abs(fluid - fluid0).max() > 1e-3 * np.abs(fluid0).max()  # the body did push water
+    assert drift < 1e-10
+    assert np.all((com >= 0.0) & (com < length))
+    if dim == 2:
+        assert com[0] < start[0] - 0.1  # it went through x = 0.4 and came back at x = 0
+
+
+def test_periodic_settings_are_checked():
+    with pytest.raises(ValueError, match="unknown axis 'y'"):
+        floe.Scene(2, 0.01, periodic={"y": (0.0, 1.0)})
+    with pytest.raises(ValueError, match="hi > lo"):
+        floe.Scene(2, 0.01, periodic={"x": (1.0, 0.0)})
+    with pytest.raises(ValueError, match="periodic must map axes"):
+        floe.Scene(2, 0.01, periodic=[(0.0, 1.0)])
+    scene = floe.Scene(2, 0.01, periodic={"x": (0.0, 0.405)})
+    scene.fill_box([0.0, 0.0], [0.4, 0.1])
+    with pytest.raises(ValueError, match="not a whole number of particle spacings"):
+        scene.build()
+    scene = floe.Scene(2, 0.01, periodic={"x": (0.0, 0.05)})
+    scene.fill_box([0.0, 0.0], [0.05, 0.1])
+    with pytest.raises(ValueError, match="shorter than twice the neighbour search radius"):
+        scene.build()
+
+
+def test_bodies_that_could_touch_across_the_periodic_boundary_are_refused():
+    """Contacts are not detected across a periodic boundary yet, so two bodies within reach of
+    each other only across it are an error, not a silent overlap."""
+    scene = floe.Scene(2, 0.01, periodic={"x": (0.0, 0.4)})
+    scene.add_wall_elements(*floor_elements(0.4, 0.01, 2))
+    scene.fill_box([0.0, 0.0], [0.4, 0.2])
+    scene.add_box([0.03, 0.03], [0.02, 0.1], density=500.0)
+    scene.add_box([0.03, 0.03], [0.38, 0.1], density=500.0)
+    with pytest.raises(ValueError, match="across a periodic boundary"):
+        scene.build()
+
+
+def test_a_periodic_scene_round_trips_through_a_scene_file(tmp_path):
+    scene = floe.Scene(2, 0.02, periodic={"x": (0.0, 0.4)})
+    scene.add_polyline_wall([[0.0, 0.0], [0.4, 0.0]])
+    scene.fill_box([0.0, 0.0], [0.4, 0.1])
+    path = tmp_path / "channel.toml"
+    scene.to_toml(path)
+    copy = floe.Scene.from_toml(path)
+    assert copy.build().periodic == [(0.0, 0.4), None]
