@@ -17,10 +17,10 @@ from floe.scene import Scene
 from floe.simulation import Simulation
 
 __all__ = ["BodyScene", "BodySimulation", "Scene", "Simulation", "SimulationError", "__version__",
-           "checkpoint", "granular", "output", "plot", "scenefile", "wedge"]
+           "checkpoint", "falling", "granular", "output", "plot", "scenefile", "wedge"]
 
 #: Submodules loaded on first use (pyvista and matplotlib take a second to import).
-_LAZY = {"checkpoint", "granular", "output", "plot", "scenefile", "wedge"}
+_LAZY = {"checkpoint", "falling", "granular", "output", "plot", "scenefile", "wedge"}
 
 
 def __getattr__(name: str):

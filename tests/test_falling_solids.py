@@ -1,0 +1,67 @@
+"""Falling solids of three densities (thesis §6.3.2, issue 5): a 0.1 m square dropped into a
+0.5 m deep, 0.5 m wide column of water, periodic along x, free in x, z and rotation, at
+Δx = 0.01 m for 3 s; the rest state is judged on the mean over the last 0.5 s.
+
+References: Archimedes' principle (a floating square displaces its own mass) and the
+righting-moment analysis in :mod:`floe.falling` (at 500 kg/m³ the upright square has GM =
+−a/12 < 0 and the corner-down one GM = a√2/6 > 0, so it floats at 45°)."""
+
+import functools
+
+import pytest
+
+from floe import falling
+
+pytestmark = pytest.mark.slow
+
+
+@functools.cache
+def rest(density):
+    """The rest state of the square of `density` (each case runs once per session)."""
+    result = falling.run(density, dx=0.01, duration=3.0)
+    state = falling.rest_state(result)
+    print(f"\n{density:g} kg/m³: {state} ({result['particles']} particles, {result['steps']} steps, "
+          f"{result['wall']:.0f} s)")
+    return state
+
+
+def test_light_square_floats_corner_down():
+    """500 kg/m³: the rest angle is 45° within 3° (the analysis in floe.falling), and it floats
+    (part of it above, part below the surface). (It still turns by about 2°/s towards 45° at
+    3 s, so no drift bound here.)"""
+    state = rest(500.0)
+    assert abs(state["angle"] - 45.0) < 3.0
+    assert 0.0 < state["submerged"] < 1.0
+
+
+# A dropped square floats higher than Archimedes says: at Δx = a/10 the 500 kg/m³ one keeps
+# 0.39 of its area under water and the 1000 kg/m³ one rises 12% out of it, while a square
+# placed at rest half submerged keeps 0.50 and a fixed one reads ρgV within 0.5%. Relaxing the
+# fluid after the drop (its acoustic ringing gone) leaves it as high: a near-wall state left by
+# the impact, open in issue 5. These two checks are expected to fail until that is fixed.
+FLOATS_HIGH = "a dropped square floats high (issue 5): 0.39 submerged at 500 kg/m³, 12% out at 1000"
+
+
+@pytest.mark.xfail(strict=True, reason=FLOATS_HIGH)
+def test_light_square_floats_half_submerged():
+    """500 kg/m³: half its area under the surface within 2% (Archimedes)."""
+    assert abs(rest(500.0)["submerged"] / 0.5 - 1.0) < 0.02
+
+
+def test_neutral_square_stays_off_the_floor():
+    """1000 kg/m³: it does not sink to the floor (lowest corner above Δx/2)."""
+    assert rest(1000.0)["lowest"] > 0.005
+
+
+@pytest.mark.xfail(strict=True, reason=FLOATS_HIGH)
+def test_neutral_square_stays_submerged():
+    """1000 kg/m³: at most 10% of its area above the surface (suspended, not floating)."""
+    assert rest(1000.0)["submerged"] > 0.9
+
+
+def test_heavy_square_rests_on_the_floor():
+    """2000 kg/m³: on the floor, with its lowest corner within 1% of its size of the floor
+    (penetration under 1%) and at rest (drift under 1% of its size per second)."""
+    state = rest(2000.0)
+    assert abs(state["lowest"]) < 0.01 * falling.SIZE
+    assert state["drift"] < 0.01 * falling.SIZE
