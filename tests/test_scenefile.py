@@ -57,7 +57,7 @@ FLUID_OPTIONS_2D = dict(
     h_factor=1.25, kernel="cubic_spline", c0=12.5, rho0=1020.0, gamma=7.5, order=1,
     limiter="van_leer", gradient="plain", riemann="exact", cfl=0.4, gravity=[0.5, -9.7],
     threads=1, domain=([-0.5, -0.5], [1.0, 1.0]), wall_reconstruction=0.25, wall_contact=0.01,
-    walls="conservative", gamma_floor=0.55,
+    walls="conservative", gamma_floor=0.55, periodic={"x": (0.0, 0.4)},
 )
 
 
@@ -80,7 +80,7 @@ def test_every_2d_option_and_builder_call_round_trips(tmp_path):
     copy = round_trip(scene, tmp_path, floe.Scene)
     assert copy.options == scene.options and copy.particle_count == scene.particle_count
     a, b = scene.build(), copy.build()
-    assert (a.c0, a.h, a.domain, a.wall_names) == (b.c0, b.h, b.domain, b.wall_names)
+    assert (a.c0, a.h, a.domain, a.periodic, a.wall_names) == (b.c0, b.h, b.domain, b.periodic, b.wall_names)
     for name in ("element_positions", "element_normals", "element_sizes", "element_walls"):
         assert np.array_equal(getattr(a, name), getattr(b, name)), name
     assert_same_state(a, b, FLUID_STATE)
