@@ -333,19 +333,33 @@ impl FluidSolver {
         let same_face = SAME_FACE_ANGLE.cos();
         let periodic = &self.periodic;
         split_by_offsets(&mut approach, wall_pairs.offsets()).into_par_iter().for_each(|(start, end, out)| {
+            // A particle's elements grouped by facing normal (bit-equal normals: a flat face's
+            // elements share theirs), each with its Σ|G_aj|: the mean for element k is then a
+            // sum over the groups, O(m × groups) instead of O(m²) (a 3D corner particle has
+            // ~80 elements in 3 groups; round a curved body every element is its own group).
+            let mut groups: Vec<(Vector, f64)> = Vec::new();
+            let mut normals: Vec<Vector> = Vec::new();
             let mut slot = 0;
             for (a, xa) in positions.iter().enumerate().take(end).skip(start) {
                 let list = wall_pairs.of(a);
                 let base = wall_pairs.start(a);
-                for &k in list {
-                    let nk = elements.facing_normal(k as usize, &periodic.image_near(&elements.position[k as usize], xa));
-                    let mut sum = Vector::zeros();
-                    for (j, &e) in list.iter().enumerate() {
-                        let nj = elements.facing_normal(e as usize, &periodic.image_near(&elements.position[e as usize], xa));
-                        if nj.dot(&nk) > same_face {
-                            sum += nj * factors[base + j].norm();
-                        }
+                groups.clear();
+                normals.clear();
+                for (j, &e) in list.iter().enumerate() {
+                    let e = e as usize;
+                    let n = elements.facing_normal(e, &periodic.image_near(&elements.position[e], xa));
+                    normals.push(n);
+                    let weight = factors[base + j].norm();
+                    match groups.iter_mut().find(|g| g.0 == n) {
+                        Some(group) => group.1 += weight,
+                        None => groups.push((n, weight)),
                     }
+                }
+                for nk in &normals {
+                    let sum = groups
+                        .iter()
+                        .filter(|g| g.0.dot(nk) > same_face)
+                        .fold(Vector::zeros(), |sum, g| sum + g.0 * g.1);
                     let norm = sum.norm();
                     out[slot] = if norm > 0.0 { -sum / norm } else { -nk };
                     slot += 1;
