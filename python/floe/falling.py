@@ -112,11 +112,12 @@ def run(density: float, dx: float = 0.01, duration: float = 3.0, interval: float
 
 def rest_state(result: dict, window: float = 0.5) -> dict:
     """Means over the last `window` seconds: submerged fraction, angle (degrees, folded into
-    [0°, 90°) by the square's symmetry), lowest corner height and the drift of the centre
-    [m/s]."""
+    [0°, 90°) by the square's symmetry), lowest corner height; the deepest penetration of a
+    corner below the floor (z = 0) and the drift of the centre [m/s] over the window."""
     late = result["times"] >= result["times"][-1] - window
     angle = np.degrees(result["angles"][late]) % 90.0
     centres = result["centres"][late]
     drift = np.linalg.norm(centres[-1] - centres[0]) / window
     return dict(submerged=result["submerged"][late].mean(), angle=angle.mean(),
-                lowest=result["lowest"][late].mean(), drift=drift)
+                lowest=result["lowest"][late].mean(), penetration=max(0.0, -result["lowest"][late].min()),
+                drift=drift)
