@@ -56,7 +56,7 @@ def late_mean_load(sim, body, duration):
 @pytest.mark.parametrize("shape", ["box", "disc"])
 def test_fixed_body_in_still_water_feels_the_buoyancy_2d(shape):
     """2D at H/40, 1 s, averaged over the second half: vertical force = ρ0 g V within 0.5%
-    (issue 3's bound; issue 5 asks 1%; measured 1.0030 box, 0.9969 disc), horizontal force and
+    (issue 3's bound; issue 5 asks 1%; measured 1.0030 box, 0.9984 disc), horizontal force and
     torque about the centre under 1% of ρ0 g V (times the size for the torque). The fluid the
     scene cuts out leaves the body's own volume free to within half a particle's."""
     sim, body, centre, volume, size = tank_with_fixed_body(2, shape, 40)
@@ -78,9 +78,9 @@ def test_fixed_body_in_still_water_feels_the_buoyancy_2d(shape):
 def test_fixed_body_in_still_water_feels_the_buoyancy_3d(shape):
     """3D at H/16 (a 0.5 m cube of water), 0.6 s, averaged over the second half: vertical force
     = ρ0 g V within 0.5% for the cube (issue 3's bound; measured 1.0021) and 1% for the sphere
-    of radius 3.2 Δx (issue 5's; measured 0.9906: issue 3's 0.5% is not reached), horizontal
+    of radius 3.2 Δx (issue 5's; measured 0.9936: issue 3's 0.5% is not reached), horizontal
     force and torque about the centre under 1% of ρ0 g V (times the size for the torque;
-    measured 0.41% and 0.04% for the sphere, whose element layout is not symmetric)."""
+    measured 0.44% and 0.02% for the sphere, whose element layout is not symmetric)."""
     sim, body, centre, volume, size = tank_with_fixed_body(3, shape, 16, depth=0.5)
     buoyancy = RHO * G * volume
     force, torque = late_mean_load(sim, body, 0.6)

@@ -399,12 +399,13 @@ impl SceneBuilder {
                     cut.push((part, a));
                 }
             }
-            let keep = cut.iter().map(|c| c.0).sum::<f64>().round() as usize;
+            let keep = (cut.iter().map(|c| c.0).sum::<f64>().round() as usize).min(cut.len());
             cut.sort_by(|p, q| q.0.total_cmp(&p.0).then(p.1.cmp(&q.1)));
-            for &(_, a) in &cut[keep.min(cut.len())..] {
+            spread_tied_choice(&mut cut, keep);
+            for &(_, a) in &cut[keep..] {
                 removed[a] = true;
             }
-            for &(_, a) in &cut[..keep.min(cut.len())] {
+            for &(_, a) in &cut[..keep] {
                 let mut image = periodic.image_near(&body.state.com, &self.particles.position[a]);
                 let x = &mut image;
                 let (inside, nearest) = body.shape.project_point(&origin, &rotation, x);
@@ -434,10 +435,62 @@ impl SceneBuilder {
     }
 }
 
+/// Reorders `cut` (sorted by outside part, largest first, then by particle index) so that
+/// where the first `keep` entries end inside a run of equal parts (a row of cells that a face
+/// cuts alike), the kept ones of that run are spread evenly over it (every (g/k)-th of the g
+/// tied particles, in index order: along the row) instead of being its first k: keeping, say,
+/// 20 of the 32 particles under a wide block from one end left the others' side empty, and
+/// the block tilted in still water.
+fn spread_tied_choice(cut: &mut [(f64, usize)], keep: usize) {
+    if keep == 0 || keep >= cut.len() || cut[keep].0 != cut[keep - 1].0 {
+        return;
+    }
+    let part = cut[keep].0;
+    let start = cut.iter().position(|c| c.0 == part).unwrap_or(0);
+    let end = cut.iter().rposition(|c| c.0 == part).map_or(cut.len(), |i| i + 1);
+    let (k, g) = (keep - start, end - start);
+    // Entry j of the run is kept when round((j + 1) k / g) > round(j k / g).
+    let rounded = |j: usize| (2 * j * k + g) / (2 * g);
+    let (mut kept, mut dropped): (Vec<_>, Vec<_>) =
+        cut[start..end].iter().enumerate().partition(|(j, _)| rounded(j + 1) > rounded(*j));
+    let run: Vec<(f64, usize)> = kept.drain(..).chain(dropped.drain(..)).map(|(_, &c)| c).collect();
+    cut[start..end].copy_from_slice(&run);
+}
+
 fn check_box(what: &str, lower: &Vector, upper: &Vector) -> Result<(), String> {
     if (0..DIM).all(|i| lower[i].is_finite() && upper[i].is_finite() && upper[i] > lower[i]) {
         Ok(())
     } else {
         Err(format!("{what}: upper corner {:?} must exceed lower corner {:?} on every axis", upper.as_slice(), lower.as_slice()))
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::spread_tied_choice;
+
+    #[test]
+    fn kept_particles_of_a_tied_row_are_spread_along_it() {
+        // Two particles cut less (kept first), then a row of 8 cut alike of which 5 are kept.
+        let mut cut: Vec<(f64, usize)> = vec![(0.9, 100), (0.9, 101)];
+        cut.extend((0..8).map(|i| (0.625, i)));
+        spread_tied_choice(&mut cut, 7);
+        assert_eq!(&cut[..2], &[(0.9, 100), (0.9, 101)]);
+        let mut kept: Vec<usize> = cut[2..7].iter().map(|c| c.1).collect();
+        kept.sort();
+        assert_eq!(kept, vec![0, 2, 3, 5, 7]);
+        let mut all: Vec<usize> = cut[2..].iter().map(|c| c.1).collect();
+        all.sort();
+        assert_eq!(all, (0..8).collect::<Vec<_>>());
+    }
+
+    #[test]
+    fn a_choice_that_ends_between_parts_is_left_alone() {
+        let before = vec![(0.9, 3), (0.5, 1), (0.5, 2)];
+        let mut cut = before.clone();
+        spread_tied_choice(&mut cut, 1);
+        assert_eq!(cut, before);
+        spread_tied_choice(&mut cut, 3);
+        assert_eq!(cut, before);
     }
 }
