@@ -386,6 +386,7 @@ def test_bad_step_count(sim, n):
         ({"tau": NAN}, r"tau must be positive"),
         ({"duration": -1.0}, r"duration must be >= 0, got -1.0"),
         ({"duration": NAN}, r"duration must be a finite number, got nan"),
+        ({"free_bodies": "yes"}, r"free_bodies must be True or False, got 'yes'"),
     ],
 )
 def test_bad_relax_arguments(sim, kwargs, pattern):

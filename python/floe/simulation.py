@@ -113,14 +113,21 @@ class Simulation(CheckpointMixin):
         """Particle updates so far (particles × steps) and their unit, for :class:`Progress`."""
         return self.n_particles * self.step_count, "particle-updates/s"
 
-    def relax(self, duration: float = 0.5, tau: float = 0.02) -> None:
+    def relax(self, duration: float = 0.5, tau: float = 0.02, free_bodies: bool = False) -> None:
         """Relaxed start (METHOD-NOTES §11): runs ``duration`` seconds with velocities damped as
         ``u ← u·exp(−Δt/tau)``, then sets the fluid at rest and the clock back. Use it once after
         building a scene whose water should start still: the analytic hydrostatic fill is not
-        the scheme's discrete equilibrium next to walls and free surfaces."""
+        the scheme's discrete equilibrium next to walls and free surfaces. Bodies are held where
+        they are, unless ``free_bodies``: then the free bodies move and are damped like the
+        fluid (and left at rest), so that a floating body settles at the draft where the
+        scheme's hydraulic force balances its weight before the run starts (a heave mode of a
+        body of mass m on a water plane of width b has stiffness ρ g b: its overdamped approach
+        takes about m / (ρ g b tau) seconds, so pick tau near √(m / (ρ g b)))."""
         tau = positive("tau", tau)
         duration = real("duration", duration, 0.0)
-        self._core.relax(duration, tau)
+        if not isinstance(free_bodies, bool):
+            raise ValueError(f"free_bodies must be True or False, got {free_bodies!r}")
+        self._core.relax(duration, tau, free_bodies)
 
     def steps(self, n: int, max_dt: float | None = None) -> None:
         """Takes exactly ``n`` time steps, each at most ``max_dt`` [s] when given (to land on

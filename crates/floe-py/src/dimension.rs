@@ -417,8 +417,10 @@ macro_rules! dimension_bindings {
                     })
                 }
                 /// Relaxed start: `duration` seconds with velocities damped over `tau`, then at
-                /// rest with the clock back where it was (GIL released).
-                fn relax(&mut self, py: Python<'_>, duration: f64, tau: f64) -> PyResult<()> {
+                /// rest with the clock back where it was (GIL released); free bodies move and are
+                /// damped too with `free_bodies`, else they are held.
+                #[pyo3(signature = (duration, tau, free_bodies = false))]
+                fn relax(&mut self, py: Python<'_>, duration: f64, tau: f64, free_bodies: bool) -> PyResult<()> {
                     if !(duration.is_finite() && duration >= 0.0) {
                         return Err(PyValueError::new_err(format!("duration must be >= 0, got {duration}")));
                     }
@@ -426,7 +428,7 @@ macro_rules! dimension_bindings {
                         return Err(PyValueError::new_err(format!("tau must be > 0, got {tau}")));
                     }
                     let sim = &mut self.inner;
-                    py.detach(|| sim.relax(duration, tau)).map_err(|e| crate::SimulationError::new_err(e.to_string()))
+                    py.detach(|| sim.relax_with(duration, tau, free_bodies)).map_err(|e| crate::SimulationError::new_err(e.to_string()))
                 }
                 /// Pressure on every element (3.73) for the current state.
                 /// The full evolving state (see `floe_step::Checkpoint`) as a dict of arrays.

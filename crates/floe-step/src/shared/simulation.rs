@@ -7,6 +7,7 @@ use super::sph::neighbours::{CellGrid, NeighbourList, PairNumbering};
 use super::sph::particles::{Derivatives, Particles};
 use super::sph::periodic::Periodicity;
 use super::sph::rhs::{FluidSolver, RhsSummary};
+use super::body::Motion;
 use super::coupling::BodyCoupling;
 use super::dem::{non_finite_body, STAGES};
 use crate::error::{FailureKind, StepError};
@@ -595,6 +596,20 @@ impl Simulation {
     /// (the wall and lattice kernel sums differ from their continuous values by a few %).
     /// Bodies are held where they are meanwhile (their elements are walls at rest).
     pub fn relax(&mut self, duration: f64, tau: f64) -> Result<(), StepError> {
+        self.relax_with(duration, tau, false)
+    }
+
+    /// [`Simulation::relax`] with the free bodies moving too (`free_bodies`): their velocities
+    /// are damped like the fluid's after each step and set to zero at the end, so that a
+    /// floating body settles where the discrete hydraulic force balances its weight (the
+    /// scheme's equilibrium draft) before the run starts. With `free_bodies = false` the
+    /// bodies are held, as in [`Simulation::relax`].
+    pub fn relax_with(&mut self, duration: f64, tau: f64, free_bodies: bool) -> Result<(), StepError> {
+        if free_bodies {
+            let result = self.relax_fluid(duration, tau, true);
+            self.damp_bodies(0.0);
+            return result;
+        }
         let moving = self.coupling.as_ref().is_some_and(|c| c.moving);
         if let Some(c) = self.coupling.as_mut() {
             c.moving = false;
@@ -602,7 +617,7 @@ impl Simulation {
                 self.elements.velocity[k] = Vector::zeros();
             }
         }
-        let result = self.relax_fluid(duration, tau);
+        let result = self.relax_fluid(duration, tau, false);
         if let Some(c) = self.coupling.as_mut() {
             c.moving = moving;
             c.place(&mut self.elements);
@@ -610,16 +625,31 @@ impl Simulation {
         result
     }
 
-    fn relax_fluid(&mut self, duration: f64, tau: f64) -> Result<(), StepError> {
+    fn relax_fluid(&mut self, duration: f64, tau: f64, damp_bodies: bool) -> Result<(), StepError> {
         let start_time = self.time;
         while self.time < start_time + duration {
             let dt = self.step(start_time + duration - self.time)?;
             let damping = (-dt / tau).exp();
             self.particles.momentum.par_iter_mut().for_each(|p| *p *= damping);
+            if damp_bodies {
+                self.damp_bodies(damping);
+            }
         }
         self.particles.momentum.par_iter_mut().for_each(|p| *p = Vector::zeros());
         self.time = start_time;
         Ok(())
+    }
+
+    /// Multiplies the velocity and angular velocity of every free body by `factor` and moves
+    /// their elements' wall velocities along.
+    fn damp_bodies(&mut self, factor: f64) {
+        if let Some(c) = self.coupling.as_mut() {
+            for body in c.bodies.bodies.iter_mut().filter(|b| b.motion == Motion::Dynamic) {
+                body.state.velocity *= factor;
+                body.state.angular_velocity *= factor;
+            }
+            c.place(&mut self.elements);
+        }
     }
 
     /// Momentum rate every element gives the fluid in the current state (the element's load

@@ -1,0 +1,80 @@
+"""An ice block floating at rest in still water (issue 5): a 917 kg/m³ rectangle of thickness
+t = 0.2 m, aspect ratios 1:1 and 4:1, placed at its Archimedes draft in a walled tank with
+0.4 m of water and 0.4 m of it on either side, relaxed for 1 s with the block free
+(``Simulation.relax(free_bodies=True)``: it settles where the scheme's hydraulic force balances
+its weight), then run free for 1.5 s. Reference: Archimedes, draft / t
+= ρ_ice / ρ_water = 0.917; the issue's bounds: within 1% at two resolutions (t/8 and t/16),
+and no drift above 1% of its size per second (measured here against the thickness, the
+smaller size)."""
+
+import math
+
+import numpy as np
+import pytest
+
+import floe
+
+THICKNESS, DENSITY, DEPTH, MARGIN = 0.2, 917.0, 0.4, 0.4
+
+
+def ice_scene(aspect: float, per_thickness: int, lift: float = 0.0):
+    """The tank, its water and the block centred at its draft (raised by ``lift`` m)."""
+    width, dx = aspect * THICKNESS, THICKNESS / per_thickness
+    tank = width + 2.0 * MARGIN
+    scene = floe.Scene(2, dx, threads=2)
+    scene.add_box_walls([0.0, 0.0], [tank, 1.3 * DEPTH])
+    scene.fill_box([0.0, 0.0], [tank, DEPTH])
+    centre = DEPTH - 0.917 * THICKNESS + 0.5 * THICKNESS + lift
+    block = scene.add_box([0.5 * width, 0.5 * THICKNESS], [0.5 * tank, centre], density=DENSITY)
+    return scene.build(), block, tank, width
+
+
+def draft(sim, block, tank, width):
+    """Draft from the water volume: tank · level = Σω + width · draft, level = bottom + draft."""
+    bottom = sim.bodies["com"][block][1] - 0.5 * THICKNESS
+    return (float(sim.weights.sum()) - tank * bottom) / (tank - width)
+
+
+def test_relax_with_free_bodies_lets_a_block_settle_and_leaves_it_at_rest():
+    """Blocks (t/8) placed 2 cm above and 2 cm below their draft: held by default they stay where
+    they are; with ``free_bodies`` both move towards their draft within 1 s (measured: −10.3 and
+    +8.8 mm) and are left at rest, the clock back at 0."""
+    for lift in (0.02, -0.02):
+        sim, block, _, _ = ice_scene(1.0, 8, lift=lift)
+        z0 = sim.bodies["com"][block][1]
+        sim.relax(0.05, tau=0.1)
+        assert sim.bodies["com"][block][1] == z0
+        sim.relax(1.0, tau=0.1, free_bodies=True)
+        bodies = sim.bodies
+        assert (z0 - bodies["com"][block][1]) * math.copysign(1.0, lift) > 0.005
+        assert np.all(bodies["velocity"] == 0.0) and np.all(bodies["angular_velocity"] == 0.0)
+        assert sim.time == 0.0
+
+
+@pytest.mark.slow
+@pytest.mark.parametrize("per_thickness", [8, 16])
+@pytest.mark.parametrize("aspect", [1.0, 4.0])
+def test_ice_block_floats_at_its_archimedes_draft_and_stays_still(aspect, per_thickness):
+    """Measured (draft error, drift, largest tilt): 1:1 t/8 −0.61%, 0.038%/s, 0.005 rad; t/16
+    +0.06%, 0.032%/s, 0.004 rad; 4:1 t/8 −0.64%, 0.010%/s, 0.0003 rad; t/16 +0.38%, 0.005%/s,
+    0.0002 rad. (Before the cut-out spread the kept particles of a cut row, 1:1 tilted 0.09 rad
+    and 4:1 sank to +2.3% at both resolutions.)"""
+    sim, block, tank, width = ice_scene(aspect, per_thickness)
+    sim.relax(1.0, tau=0.1, free_bodies=True)
+    start = sim.bodies["com"][block].copy()
+    drafts, tilts = [], []
+
+    def record(s):
+        drafts.append((s.time, draft(s, block, tank, width)))
+        tilts.append(abs(float(s.bodies["rotation"][block])))
+
+    duration = 1.5
+    sim.run(duration, output_interval=0.05, callback=record)
+    times, values = np.array(drafts).T
+    late = values[times > duration - 0.75].mean() / THICKNESS
+    drift = np.linalg.norm(sim.bodies["com"][block] - start) / duration / THICKNESS
+    print(f"aspect {aspect}, t/{per_thickness}: draft/t {late:.4f} ({(late / 0.917 - 1) * 100:+.2f}%), "
+          f"drift {drift * 100:.3f}%/s, largest tilt {max(tilts):.4f} rad")
+    assert late == pytest.approx(0.917, rel=0.01)
+    assert drift < 0.01
+    assert max(tilts) < math.radians(1.0)
