@@ -51,6 +51,19 @@ def test_relax_with_free_bodies_lets_a_block_settle_and_leaves_it_at_rest():
         assert sim.time == 0.0
 
 
+def test_relax_with_free_bodies_refuses_a_prescribed_motion():
+    """A body moving at a prescribed velocity would run on while the clock is set back."""
+    scene = floe.Scene(2, 0.05)
+    scene.add_box_walls([0.0, 0.0], [1.0, 0.6])
+    scene.fill_box([0.0, 0.0], [1.0, 0.4])
+    scene.add_ball(0.05, [0.5, 0.2], motion="kinematic", velocity=[0.1, 0.0])
+    sim = scene.build()
+    with pytest.raises(ValueError, match=r"free_bodies = True needs every body free or fixed"):
+        sim.relax(0.1, free_bodies=True)
+    sim.relax(0.05)
+    assert sim.time == 0.0
+
+
 @pytest.mark.slow
 @pytest.mark.parametrize("per_thickness", [8, 16])
 @pytest.mark.parametrize("aspect", [1.0, 4.0])

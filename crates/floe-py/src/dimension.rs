@@ -427,6 +427,11 @@ macro_rules! dimension_bindings {
                     if !(tau.is_finite() && tau > 0.0) {
                         return Err(PyValueError::new_err(format!("tau must be > 0, got {tau}")));
                     }
+                    if free_bodies && self.inner.has_prescribed_motion() {
+                        return Err(PyValueError::new_err(
+                            "free_bodies = True needs every body free or fixed (a body on a prescribed motion would run on while the clock is set back)",
+                        ));
+                    }
                     let sim = &mut self.inner;
                     py.detach(|| sim.relax_with(duration, tau, free_bodies)).map_err(|e| crate::SimulationError::new_err(e.to_string()))
                 }

@@ -603,9 +603,12 @@ impl Simulation {
     /// are damped like the fluid's after each step and set to zero at the end, so that a
     /// floating body settles where the discrete hydraulic force balances its weight (the
     /// scheme's equilibrium draft) before the run starts. With `free_bodies = false` the
-    /// bodies are held, as in [`Simulation::relax`].
+    /// bodies are held, as in [`Simulation::relax`]. Callers check
+    /// [`Simulation::has_prescribed_motion`] first: free relaxation is for scenes whose bodies
+    /// are free or fixed.
     pub fn relax_with(&mut self, duration: f64, tau: f64, free_bodies: bool) -> Result<(), StepError> {
         if free_bodies {
+            debug_assert!(!self.has_prescribed_motion(), "relax_with(free_bodies) with a prescribed motion");
             let result = self.relax_fluid(duration, tau, true);
             self.damp_bodies(0.0);
             return result;
@@ -638,6 +641,15 @@ impl Simulation {
         self.particles.momentum.par_iter_mut().for_each(|p| *p = Vector::zeros());
         self.time = start_time;
         Ok(())
+    }
+
+    /// Whether some body of the scene moves on a prescribed motion (constant velocity or a
+    /// trajectory): [`Simulation::relax_with`] cannot let free bodies settle then (the
+    /// prescribed ones would run on while the clock is set back).
+    pub fn has_prescribed_motion(&self) -> bool {
+        self.coupling
+            .as_ref()
+            .is_some_and(|c| c.bodies.bodies.iter().any(|b| !matches!(b.motion, Motion::Dynamic | Motion::Fixed)))
     }
 
     /// Multiplies the velocity and angular velocity of every free body by `factor` and moves
