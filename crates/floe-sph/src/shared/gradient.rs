@@ -24,7 +24,8 @@ pub struct Gradients {
     pub velocity: Vec<Matrix>,
     /// `M_a⁻¹` of the renormalised gradient, or `None` where `M_a` is singular.
     pub inverse: Vec<Option<Matrix>>,
-    /// `Σ_b ω_b ∇_a W_ab`, the kernel-gradient sum (zero in the bulk, ≈ −∇γ next to walls).
+    /// `Σ_b ω_b ∇_a W_ab`, the kernel-gradient sum: zero in the bulk, ≈ ∇γ_a = Σ_k G_ak next to
+    /// walls (both point into the fluid: a uniform pressure's pair and wall terms then cancel).
     pub kernel_sum: Vec<Vector>,
     /// `Σ_b ω_b W_ab` over the neighbours and the particle itself: the particles' estimate of
     /// the fluid fraction of a's support (below the walls' γ_a next to a free surface).
