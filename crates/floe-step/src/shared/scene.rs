@@ -451,10 +451,12 @@ fn spread_tied_choice(cut: &mut [(f64, usize)], keep: usize) {
     let (k, g) = (keep - start, end - start);
     // Entry j of the run is kept when round((j + 1) k / g) > round(j k / g).
     let rounded = |j: usize| (2 * j * k + g) / (2 * g);
-    let (mut kept, mut dropped): (Vec<_>, Vec<_>) =
-        cut[start..end].iter().enumerate().partition(|(j, _)| rounded(j + 1) > rounded(*j));
-    let run: Vec<(f64, usize)> = kept.drain(..).chain(dropped.drain(..)).map(|(_, &c)| c).collect();
-    cut[start..end].copy_from_slice(&run);
+    let kept = |j: &usize| rounded(j + 1) > rounded(*j);
+    let run = cut[start..end].to_vec();
+    let order = (0..g).filter(kept).chain((0..g).filter(|j| !kept(j)));
+    for (slot, j) in cut[start..end].iter_mut().zip(order) {
+        *slot = run[j];
+    }
 }
 
 fn check_box(what: &str, lower: &Vector, upper: &Vector) -> Result<(), String> {

@@ -603,12 +603,14 @@ impl Simulation {
     /// are damped like the fluid's after each step and set to zero at the end, so that a
     /// floating body settles where the discrete hydraulic force balances its weight (the
     /// scheme's equilibrium draft) before the run starts. With `free_bodies = false` the
-    /// bodies are held, as in [`Simulation::relax`]. Callers check
-    /// [`Simulation::has_prescribed_motion`] first: free relaxation is for scenes whose bodies
-    /// are free or fixed.
+    /// bodies are held, as in [`Simulation::relax`].
+    ///
+    /// # Panics
+    /// With `free_bodies` in a scene where [`Simulation::has_prescribed_motion`]: free
+    /// relaxation is for scenes whose bodies are free or fixed (callers check first).
     pub fn relax_with(&mut self, duration: f64, tau: f64, free_bodies: bool) -> Result<(), StepError> {
         if free_bodies {
-            debug_assert!(!self.has_prescribed_motion(), "relax_with(free_bodies) with a prescribed motion");
+            assert!(!self.has_prescribed_motion(), "relax_with(free_bodies) with a body on a prescribed motion");
             let result = self.relax_fluid(duration, tau, true);
             self.damp_bodies(0.0);
             return result;
