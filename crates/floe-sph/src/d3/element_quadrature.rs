@@ -21,10 +21,15 @@ pub fn plane_basis(n: &Vector) -> (Vector, Vector) {
 /// the area): 4×4 points when `xa` is within 1.5 sides of the centre, 2×2 beyond, where the
 /// smooth integrands used with it vary little across the element.
 #[inline]
-pub fn for_each_point(p: &Vector, n: &Vector, size: f64, xa: &Vector, mut f: impl FnMut(Vector, f64)) {
-    let side = size.sqrt();
-    let half = 0.5 * side;
+pub fn for_each_point(p: &Vector, n: &Vector, size: f64, xa: &Vector, f: impl FnMut(Vector, f64)) {
     let (u, v) = plane_basis(n);
+    for_each_point_in(p, &u, &v, size, xa, f);
+}
+
+/// [`for_each_point`] with the element's in-plane basis `(u, v)` (from [`plane_basis`]) given.
+#[inline]
+fn for_each_point_in(p: &Vector, u: &Vector, v: &Vector, size: f64, xa: &Vector, mut f: impl FnMut(Vector, f64)) {
+    let half = 0.5 * size.sqrt();
     if (xa - p).norm_squared() > 2.25 * size {
         const NODE: f64 = 0.577_350_269_189_625_8;
         let w = half * half;
@@ -40,15 +45,23 @@ pub fn for_each_point(p: &Vector, n: &Vector, size: f64, xa: &Vector, mut f: imp
     }
 }
 
-/// Signed solid angle of the triangle (a, b, c) seen from x (Van Oosterom & Strackee 1983),
-/// positive when x lies on the side its normal `(b − a) × (c − a)` points to.
+/// Signed solid angle of the planar convex quadrilateral (c₀, c₁, c₂, c₃) seen from x,
+/// positive on the side its normal `(c₁ − c₀) × (c₂ − c₀)` points to. Each of the triangles
+/// (c₀, c₁, c₂) and (c₀, c₂, c₃) has `tan(Ω/2) = N/D` (Van Oosterom & Strackee 1983); their
+/// half-angles are added as the argument of the product `(D₁ + iN₁)(D₂ + iN₂)`, so one atan2
+/// serves both, which is exact because a plane convex polygon subtends |Ω| < 2π.
 #[inline]
-fn triangle_solid_angle(x: &Vector, a: &Vector, b: &Vector, c: &Vector) -> f64 {
-    let (ra, rb, rc) = (a - x, b - x, c - x);
-    let (la, lb, lc) = (ra.norm(), rb.norm(), rc.norm());
-    let numerator = ra.dot(&rb.cross(&rc));
-    let denominator = la * lb * lc + ra.dot(&rb) * lc + ra.dot(&rc) * lb + rb.dot(&rc) * la;
-    -2.0 * numerator.atan2(denominator)
+fn quadrilateral_solid_angle(x: &Vector, corners: &[Vector; 4]) -> f64 {
+    let r = corners.map(|c| c - x);
+    let l = r.map(|ri| ri.norm());
+    let half_angle = |i: usize, j: usize, k: usize| {
+        let numerator = r[i].dot(&r[j].cross(&r[k]));
+        let denominator = l[i] * l[j] * l[k] + r[i].dot(&r[j]) * l[k] + r[i].dot(&r[k]) * l[j] + r[j].dot(&r[k]) * l[i];
+        (numerator, denominator)
+    };
+    let (n1, d1) = half_angle(0, 1, 2);
+    let (n2, d2) = half_angle(0, 2, 3);
+    -2.0 * (n1 * d2 + d1 * n2).atan2(d1 * d2 - n1 * n2)
 }
 
 /// `μ_ak = ∫ T(r) dΩ` over the solid angle of the element, written as
@@ -71,12 +84,11 @@ pub fn wall_terms(kernel: &Kernel, xa: &Vector, p: &Vector, n: &Vector, size: f6
     let half = 0.5 * size.sqrt();
     let (u, v) = plane_basis(n);
     let corners = [p - u * half - v * half, p + u * half - v * half, p + u * half + v * half, p - u * half + v * half];
-    let omega = triangle_solid_angle(xa, &corners[0], &corners[1], &corners[2])
-        + triangle_solid_angle(xa, &corners[0], &corners[2], &corners[3]);
+    let omega = quadrilateral_solid_angle(xa, &corners);
     let t0 = kernel.radial_tail(0.0);
     let mut smooth = 0.0;
     let mut integral = 0.0;
-    for_each_point(p, n, size, xa, |x, w| {
+    for_each_point_in(p, &u, &v, size, xa, |x, w| {
         let r = xa - x;
         let r2 = r.norm_squared();
         if r2 > 0.0 {
@@ -86,4 +98,44 @@ pub fn wall_terms(kernel: &Kernel, xa: &Vector, p: &Vector, n: &Vector, size: f6
         }
     });
     (t0 * omega - smooth, n * integral)
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    /// On the axis of a square of side a at height z, `Ω = 4 arctan(a² / (2z √(4z² + 2a²)))`, which
+    /// tends to ±2π next to the plane: the case where one atan2 of the product must not wrap.
+    #[test]
+    fn square_solid_angle_matches_the_on_axis_formula_up_to_the_plane() {
+        let a = 0.1;
+        let h = 0.5 * a;
+        let corners =
+            [Vector::new(-h, -h, 0.0), Vector::new(h, -h, 0.0), Vector::new(h, h, 0.0), Vector::new(-h, h, 0.0)];
+        for z in [3.0, 0.2, 0.05, 1e-3, 1e-7] {
+            let exact = 4.0 * (a * a / (2.0 * z * (4.0 * z * z + 2.0 * a * a).sqrt())).atan();
+            for (side, sign) in [(z, 1.0), (-z, -1.0)] {
+                let omega = quadrilateral_solid_angle(&Vector::new(0.0, 0.0, side), &corners);
+                assert!((omega - sign * exact).abs() < 1e-9, "z = {side}: Ω = {omega}, exact {}", sign * exact);
+            }
+        }
+        // Off axis, near an edge and beyond the square: the sum of the two triangles' angles.
+        let points = [
+            Vector::new(0.049, 0.01, 1e-4),
+            Vector::new(0.2, -0.03, 0.02),
+            Vector::new(-0.04, 0.045, -0.003),
+            Vector::new(0.0, 0.0, 1e-7),
+            Vector::new(0.001, 0.0, -1e-6),
+        ];
+        for x in points {
+            let tri = |i: usize, j: usize, k: usize| {
+                let (ra, rb, rc) = (corners[i] - x, corners[j] - x, corners[k] - x);
+                let (la, lb, lc) = (ra.norm(), rb.norm(), rc.norm());
+                let d = la * lb * lc + ra.dot(&rb) * lc + ra.dot(&rc) * lb + rb.dot(&rc) * la;
+                -2.0 * ra.dot(&rb.cross(&rc)).atan2(d)
+            };
+            let (omega, sum) = (quadrilateral_solid_angle(&x, &corners), tri(0, 1, 2) + tri(0, 2, 3));
+            assert!((omega - sum).abs() < 1e-12, "x = {x:?}: Ω = {omega}, two triangles {sum}");
+        }
+    }
 }

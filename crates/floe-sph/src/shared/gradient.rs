@@ -71,10 +71,16 @@ impl Gradients {
                 for &b in pairs.of(a) {
                     let b = b as usize;
                     let dx = periodic.nearest(position[b] - xa);
-                    let grad = kernel.gradient(&(-dx)) * volume[b];
+                    let r2 = dx.norm_squared();
+                    // Listed within the lists' skin but outside the support: adds nothing.
+                    if r2 >= kernel.support_sq() {
+                        continue;
+                    }
+                    let r = r2.sqrt();
+                    let grad = (-dx) * kernel.gradient_factor(r) * volume[b];
                     m += grad * dx.transpose();
                     sum += grad;
-                    value_sum += kernel.value(dx.norm()) * volume[b];
+                    value_sum += kernel.value(r) * volume[b];
                     g_rho += grad * (rho[b] - rho[a]);
                     s_u += (u[b] - u[a]) * grad.transpose();
                 }

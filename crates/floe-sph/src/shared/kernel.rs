@@ -19,6 +19,9 @@ pub struct Kernel {
     value_scale: f64,
     /// `C / h^(d+2)`.
     gradient_scale: f64,
+    /// The radial tail's polynomial pieces (see [`Kernel::radial_tail`]).
+    tail_outer: TailIntegral,
+    tail_inner: TailIntegral,
 }
 
 impl Kernel {
@@ -44,6 +47,14 @@ impl Kernel {
             inv_h: 1.0 / h,
             value_scale: c / hd,
             gradient_scale: c / (hd * h * h),
+            tail_outer: match kind {
+                // (2−q)^4 (1+2q) = 16 − 40q² + 40q³ − 15q⁴ + 2q⁵
+                KernelKind::Wendland => TailIntegral::new(&[16.0, 0.0, -40.0, 40.0, -15.0, 2.0], 2.0),
+                // (2−q)³ = 8 − 12q + 6q² − q³ everywhere …
+                KernelKind::CubicSpline => TailIntegral::new(&[8.0, -12.0, 6.0, -1.0], 2.0),
+            },
+            // … minus 4(1−q)³ = 4 − 12q + 12q² − 4q³ for q < 1 (unused for Wendland).
+            tail_inner: TailIntegral::new(&[4.0, -12.0, 12.0, -4.0], 1.0),
         }
     }
 
@@ -103,15 +114,11 @@ impl Kernel {
             return 0.0;
         }
         let c = Self::normalisation(self.kind);
-        let d = DIM as i32;
         match self.kind {
-            // (2−q)^4 (1+2q) = 16 − 40q² + 40q³ − 15q⁴ + 2q⁵
-            KernelKind::Wendland => c * tail(&[16.0, 0.0, -40.0, 40.0, -15.0, 2.0], d, q, 2.0),
-            // (2−q)³ = 8 − 12q + 6q² − q³ everywhere, minus 4(1−q)³ = 4 − 12q + 12q² − 4q³ for q < 1
+            KernelKind::Wendland => c * self.tail_outer.from(q),
             KernelKind::CubicSpline => {
-                let outer = tail(&[8.0, -12.0, 6.0, -1.0], d, q, 2.0);
-                let inner = if q < 1.0 { tail(&[4.0, -12.0, 12.0, -4.0], d, q, 1.0) } else { 0.0 };
-                c * (outer - inner)
+                let inner = if q < 1.0 { self.tail_inner.from(q) } else { 0.0 };
+                c * (self.tail_outer.from(q) - inner)
             }
         }
     }
@@ -123,18 +130,39 @@ impl Kernel {
     }
 }
 
-/// `∫_q^end Σ_i c_i t^i · t^(d−1) dt` for the polynomial with coefficients `c`.
-#[inline]
-fn tail(coefficients: &[f64], d: i32, q: f64, end: f64) -> f64 {
-    // t^d Σ_i c_i t^i / (i + d), by Horner's rule.
-    let antiderivative = |t: f64| {
-        let mut acc = 0.0;
-        for (i, c) in coefficients.iter().enumerate().rev() {
-            acc = acc * t + c / (i as i32 + d) as f64;
+/// `∫_q^end Σ_i c_i t^i · t^(d−1) dt` for a polynomial of degree ≤ 5: its antiderivative
+/// `A(t) = t^d Σ_i c_i t^i / (i + d)` has its coefficients divided and `A(end)` evaluated once,
+/// when the kernel is made, since the wall quadrature calls it at every point.
+#[derive(Clone, Copy, Debug)]
+struct TailIntegral {
+    /// `c_i / (i + d)`, zero-padded.
+    scaled: [f64; 6],
+    /// `A(end)`.
+    at_end: f64,
+}
+
+impl TailIntegral {
+    fn new(coefficients: &[f64], end: f64) -> Self {
+        let mut scaled = [0.0; 6];
+        for (i, c) in coefficients.iter().enumerate() {
+            scaled[i] = c / (i + DIM) as f64;
         }
-        acc * t.powi(d)
-    };
-    antiderivative(end) - antiderivative(q)
+        let mut out = Self { scaled, at_end: 0.0 };
+        out.at_end = out.antiderivative(end);
+        out
+    }
+
+    /// `A(t)` by Horner's rule.
+    #[inline]
+    fn antiderivative(&self, t: f64) -> f64 {
+        self.scaled.iter().rev().fold(0.0, |acc, c| acc * t + c) * t.powi(DIM as i32)
+    }
+
+    /// `∫_q^end`, that is `A(end) − A(q)`.
+    #[inline]
+    fn from(&self, q: f64) -> f64 {
+        self.at_end - self.antiderivative(q)
+    }
 }
 
 #[cfg(test)]

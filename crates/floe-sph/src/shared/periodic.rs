@@ -1,8 +1,7 @@
 //! Periodic boundaries: along a periodic axis the domain `[lo, lo + L)` wraps round, every
 //! distance is taken to the nearest image (minimum image convention) and positions are
-//! wrapped back into the period. An open axis has `1/L = 0`, so that the image shift
-//! `L round(d/L)` is exactly 0 and an open scene computes bit for bit what it computed
-//! without this module.
+//! wrapped back into the period. An open axis has `1/L = 0` and is left alone, so an
+//! open scene computes bit for bit what it computed without this module.
 
 use super::math::{Vector, DIM};
 
@@ -15,6 +14,8 @@ pub struct Periodicity {
     period: Vector,
     /// 1/L on periodic axes, 0 on open ones.
     inverse: Vector,
+    /// Whether some axis is periodic (so that an open scene skips the per-axis tests).
+    some: bool,
 }
 
 impl Default for Periodicity {
@@ -26,7 +27,7 @@ impl Default for Periodicity {
 impl Periodicity {
     /// No periodic axis.
     pub fn none() -> Self {
-        Self { lo: Vector::zeros(), period: Vector::zeros(), inverse: Vector::zeros() }
+        Self { lo: Vector::zeros(), period: Vector::zeros(), inverse: Vector::zeros(), some: false }
     }
 
     /// Periodic along every axis given as `Some((lo, hi))`, with period `hi − lo > 0`.
@@ -40,6 +41,7 @@ impl Periodicity {
                 out.lo[axis] = lo;
                 out.period[axis] = hi - lo;
                 out.inverse[axis] = 1.0 / (hi - lo);
+                out.some = true;
             }
         }
         Ok(out)
@@ -48,7 +50,7 @@ impl Periodicity {
     /// Whether some axis is periodic.
     #[inline]
     pub fn any(&self) -> bool {
-        self.inverse.iter().any(|&i| i != 0.0)
+        self.some
     }
 
     /// The `(lo, L)` of `axis` when it is periodic.
@@ -63,12 +65,19 @@ impl Periodicity {
     }
 
     /// The separation `d` (from one point to another) to the nearest image: `d − L round(d/L)`
-    /// on periodic axes, `d` unchanged on open ones.
+    /// on periodic axes, `d` unchanged on open ones. Open axes are skipped, not multiplied by a
+    /// zero period: `round` is a library call on baseline x86-64 and this sits in every pair
+    /// loop, so an open scene pays one predictable branch for it.
     #[inline]
     pub fn nearest(&self, d: Vector) -> Vector {
+        if !self.some {
+            return d;
+        }
         let mut out = d;
         for i in 0..DIM {
-            out[i] -= self.period[i] * (d[i] * self.inverse[i]).round();
+            if self.inverse[i] != 0.0 {
+                out[i] -= self.period[i] * (d[i] * self.inverse[i]).round();
+            }
         }
         out
     }
@@ -82,6 +91,9 @@ impl Periodicity {
     /// `x` wrapped into `[lo, lo + L)` on every periodic axis.
     #[inline]
     pub fn wrap(&self, x: &Vector) -> Vector {
+        if !self.some {
+            return *x;
+        }
         let mut out = *x;
         for i in 0..DIM {
             if self.inverse[i] != 0.0 {
