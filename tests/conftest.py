@@ -1,8 +1,20 @@
 """Shared helpers of the test suite (grouped by area: kernels and Riemann solvers are tested in
 Rust; here conservation, hydrostatics, dam break, failures and the API)."""
 
-import numpy as np
-import pytest
+import os
+
+# Under pytest-xdist (`python -m pytest -n 2`) every worker runs its own simulations: share the
+# cores out instead of letting each worker's thread pools (rayon, OpenBLAS) take them all.
+# Small test scenes gain little from a second thread, so two workers of one thread each run the
+# suite faster than one worker of two. Set before numpy and floe start their pools; a value
+# the caller set is kept.
+if "PYTEST_XDIST_WORKER_COUNT" in os.environ:
+    _share = max(1, (os.cpu_count() or 1) // int(os.environ["PYTEST_XDIST_WORKER_COUNT"]))
+    for _var in ("RAYON_NUM_THREADS", "OPENBLAS_NUM_THREADS"):
+        os.environ.setdefault(_var, str(_share))
+
+import numpy as np  # noqa: E402
+import pytest  # noqa: E402
 
 G = 9.81
 
@@ -26,6 +38,12 @@ def outside_box(positions, upper):
     below = np.max(-positions)
     above = np.max(positions - upper)
     return max(0.0, below, above)
+
+
+def pytest_collection_modifyitems(config, items):
+    """Runs the `slow` tests first (otherwise in their usual order), so that with pytest-xdist
+    no worker is left with one long test at the end while the others idle."""
+    items.sort(key=lambda item: item.get_closest_marker("slow") is None)
 
 
 @pytest.fixture

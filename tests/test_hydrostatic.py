@@ -61,8 +61,10 @@ def test_hydrostatic_tank_2d():
     check_issue_criteria(run_tank(2, 1.0, 50, 2.0))
 
 
+@pytest.mark.slow
 def test_hydrostatic_tank_3d():
-    """A 0.5 m cube of water, 20 particles over the depth, second order, 1 s."""
+    """A 0.5 m cube of water, 20 particles over the depth, second order, 1 s (8,000 particles,
+    about 5 min on two cores, hence `slow`)."""
     check_issue_criteria(run_tank(3, 0.5, 20, 1.0))
 
 
