@@ -42,7 +42,8 @@ def outside_box(positions, upper):
 
 def pytest_collection_modifyitems(config, items):
     """Runs the `slow` tests first (otherwise in their usual order), so that with pytest-xdist
-    no worker is left with one long test at the end while the others idle."""
+    handing out one test at a time (`--maxschedchunk 1`, the README's command) no worker is
+    left with one long test at the end while the others idle."""
     items.sort(key=lambda item: item.get_closest_marker("slow") is None)
 
 
