@@ -3,8 +3,9 @@ Rust; here conservation, hydrostatics, dam break, failures and the API)."""
 
 import os
 
-# Under pytest-xdist (`python -m pytest -n 2`) every worker runs its own simulations: share the
-# cores out instead of letting each worker's thread pools (rayon, OpenBLAS) take them all.
+# Under pytest-xdist (`python -m pytest -n auto`, the README's command) every worker runs its
+# own simulations: share the cores out instead of letting each worker's thread pools (rayon,
+# OpenBLAS) take them all.
 # Small test scenes gain little from a second thread, so two workers of one thread each run the
 # suite faster than one worker of two. Set before numpy and floe start their pools; a value
 # the caller set is kept.
