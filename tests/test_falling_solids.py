@@ -1,6 +1,7 @@
 """Falling solids of three densities (thesis §6.3.2, issue 5): a 0.1 m square dropped into a
 0.5 m deep, 0.5 m wide column of water, periodic along x, free in x, z and rotation, at
-Δx = 0.01 m for 3 s; the rest state is judged on the mean over the last 0.5 s.
+Δx = 0.01 m for 3 s (4 s for the sinking one, see :data:`DURATION`); the rest state is judged
+on the mean over the last 0.5 s.
 
 References: Archimedes' principle (a floating square displaces its own mass) and the
 righting-moment analysis in :mod:`floe.falling` (at 500 kg/m³ the upright square has GM =
@@ -15,10 +16,17 @@ from floe import falling
 pytestmark = pytest.mark.slow
 
 
+#: Run length per density [s]. The 2000 kg/m³ square reaches the floor at about 1.7 s and may
+#: tip over a corner or bounce off a squeezed layer of particles (it rose 11 cm at 1.8 s in a run
+#: of 2026-12-21) before it settles on a face, which took until 3.3 s: 4 s leave the last 0.5 s
+#: at rest.
+DURATION = {500.0: 3.0, 1000.0: 3.0, 2000.0: 4.0}
+
+
 @functools.cache
 def rest(density):
     """The rest state of the square of `density` (each case runs once per session)."""
-    result = falling.run(density, dx=0.01, duration=3.0)
+    result = falling.run(density, dx=0.01, duration=DURATION[density])
     state = falling.rest_state(result)
     print(f"\n{density:g} kg/m³: {state} ({result['particles']} particles, {result['steps']} steps, "
           f"{result['wall']:.0f} s)")

@@ -24,6 +24,8 @@ macro_rules! dimension_modules {
         pub mod dem_presets;
         #[path = "../shared/fill.rs"]
         pub mod fill;
+        #[path = "../shared/film.rs"]
+        pub mod film;
         #[path = "../shared/scene.rs"]
         pub mod scene;
         #[path = "../shared/simulation.rs"]

@@ -74,6 +74,11 @@ impl BodyCoupling {
         self.owner.len()
     }
 
+    /// The body that scene element `k` belongs to (None for a wall element).
+    pub fn owner_of(&self, k: usize) -> Option<usize> {
+        k.checked_sub(self.first_element).and_then(|i| self.owner.get(i)).map(|&b| b as usize)
+    }
+
     /// The range of the body elements in the simulation's elements.
     pub fn elements(&self) -> Range<usize> {
         self.first_element..self.first_element + self.owner.len()

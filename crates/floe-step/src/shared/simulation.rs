@@ -78,6 +78,9 @@ pub struct Simulation {
     pub coupling: Option<BodyCoupling>,
     /// Particles within reach of every body element (rows in body-element order).
     body_element_pairs: NeighbourList,
+    /// Scene elements within reach of every body element (rows in body-element order), for
+    /// the film closure (`super::film`).
+    body_facing: NeighbourList,
     /// Positions of the body elements when the particle–element lists were built.
     element_origin: Vec<Vector>,
     /// Positions of the particles when the particle–element lists were built (moving bodies
@@ -154,6 +157,7 @@ impl Simulation {
             pair_evaluations: 0,
             coupling: None,
             body_element_pairs: NeighbourList::default(),
+            body_facing: NeighbourList::default(),
             element_origin: Vec::new(),
             wall_origin: Vec::new(),
         };
@@ -223,15 +227,12 @@ impl Simulation {
     /// `x` on their cell `grid`; `x` becomes their reference.
     fn build_wall_lists(&mut self, x: &[Vector], grid: &CellGrid) {
         let radius = self.list_radius();
-        self.wall_pairs = if self.elements.is_empty() {
-            NeighbourList::build(x, &[], &self.grid(&[]), radius, false)
-        } else {
-            let egrid = self.grid(&self.elements.position);
-            NeighbourList::build(x, &self.elements.position, &egrid, radius, false)
-        };
+        let egrid = self.grid(&self.elements.position);
+        self.wall_pairs = NeighbourList::build(x, &self.elements.position, &egrid, radius, false);
         if let Some(c) = &self.coupling {
             let body = &self.elements.position[c.elements()];
             self.body_element_pairs = NeighbourList::build(body, x, grid, radius, false);
+            self.body_facing = NeighbourList::build(body, &self.elements.position, &egrid, radius, false);
             self.element_origin.clear();
             self.element_origin.extend_from_slice(body);
             if c.moving {
@@ -305,7 +306,16 @@ impl Simulation {
                 let range = c.elements();
                 let rates =
                     self.solver.element_loads_in(state, &self.elements, range, &self.body_element_pairs, &self.wall_pairs);
-                c.hydraulic_loads(&self.elements, &rates)
+                super::film::closed_hydraulic_loads(
+                    c,
+                    &self.elements,
+                    &self.solver,
+                    &state.position,
+                    &state.volume,
+                    &self.body_element_pairs,
+                    &self.body_facing,
+                    rates,
+                )
             }
             None => Vec::new(),
         }
@@ -702,6 +712,7 @@ impl Simulation {
         );
         let saved_bodies = (
             std::mem::take(&mut self.body_element_pairs),
+            std::mem::take(&mut self.body_facing),
             std::mem::take(&mut self.element_origin),
             std::mem::take(&mut self.wall_origin),
         );
@@ -711,7 +722,7 @@ impl Simulation {
         });
         (self.pairs, self.numbering, self.wall_pairs, self.list_origin, self.rhs_evaluations, self.pair_evaluations) =
             saved;
-        (self.body_element_pairs, self.element_origin, self.wall_origin) = saved_bodies;
+        (self.body_element_pairs, self.body_facing, self.element_origin, self.wall_origin) = saved_bodies;
         out
     }
 
