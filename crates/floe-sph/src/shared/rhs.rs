@@ -41,6 +41,17 @@ const FAST_ALONG_WALL: f64 = 0.01;
 /// but in 2D the surface rises at the walls (0.13 Δx at H/20, 0.19 Δx at H/40 after 10 s).
 const SLOW_NEIGHBOUR_SHARE: f64 = 0.25;
 
+/// Largest amplification `|M_a⁻¹|_F λ/√DIM` of a particle's renormalisation matrix (1 in the
+/// bulk) at which its pressure force is fully renormalised; none from twice it. On the regular
+/// lattice (h = 1.3 Δx, Wendland) a particle at a flat wall has 1.7 (2D) / 1.6 (3D), at an edge
+/// 2.9 / 2.5, in a 3D corner 3.8, in a two-row layer 1.9 / 1.7: all untouched. A particle
+/// squeezed into one disordered row between a body and a wall has a nearly singular `M_a`
+/// (its determinant can stay above
+/// [`super::gradient::MIN_RENORMALISATION_DET`]): the amplified force went to
+/// the elements on both sides and kicked a 2000 kg/m³ square resting 1.6 Δx above the floor by
+/// 0.9 m/s in one step (element pressures ±1 MPa beside particles at 14 kPa).
+const TRUSTED_AMPLIFICATION: f64 = 8.0;
+
 /// Elements whose normals are within this angle of each other count as one face when a
 /// particle's approach direction to an element is averaged (a box's faces meet at 90°).
 const SAME_FACE_ANGLE: f64 = std::f64::consts::FRAC_PI_4;
@@ -305,9 +316,19 @@ impl FluidSolver {
                 let b = b as usize;
                 if self.periodic.nearest(positions[b] - xa).norm_squared() < reach_sq { m.min(own[b]) } else { m }
             });
-            *out = own[a] + share * (nearest - own[a]);
+            *out = (own[a] + share * (nearest - own[a])) * self.conditioning(a);
         });
         self.blend = blend;
+    }
+
+    /// How far particle a's `M_a` can be trusted for the renormalised pressure force: 1 while
+    /// its amplification `|M_a⁻¹|_F λ/√DIM` (1 in the bulk) is at most
+    /// [`TRUSTED_AMPLIFICATION`], 0 from twice that, linear between (0 where `M_a` is singular).
+    fn conditioning(&self, a: usize) -> f64 {
+        self.grads.inverse[a].map_or(0.0, |m| {
+            let amplification = m.norm() * self.lattice.moment / (super::math::DIM as f64).sqrt();
+            (2.0 - amplification / TRUSTED_AMPLIFICATION).clamp(0.0, 1.0)
+        })
     }
 
     /// The direction along which particle a's speed relative to element k enters the wall
