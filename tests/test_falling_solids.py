@@ -17,9 +17,10 @@ pytestmark = pytest.mark.slow
 
 
 #: Run length per density [s]. The 2000 kg/m³ square reaches the floor at about 1.7 s and may
-#: tip over a corner or bounce off a squeezed layer of particles (it rose 11 cm at 1.8 s in a run
-#: of 2026-12-21) before it settles on a face, which took until 3.3 s: 4 s leave the last 0.5 s
-#: at rest.
+#: tip over a corner before it settles on a face (2026-12-21: on the floor from 2.0 s; before
+#: the renormalised force was limited to well-conditioned particles it bounced 11 cm off a
+#: squeezed layer of particles at 1.8 s and settled only by 3.3 s): 4 s leave the last 0.5 s at
+#: rest with a margin.
 DURATION = {500.0: 3.0, 1000.0: 3.0, 2000.0: 4.0}
 
 
