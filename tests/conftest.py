@@ -41,10 +41,21 @@ def outside_box(positions, upper):
     return max(0.0, below, above)
 
 
+def pytest_addoption(parser):
+    parser.addoption("--heavy", action="store_true",
+                     help="also run the `heavy` tests (3D runs of 10-20 min each on 2 cores)")
+
+
 def pytest_collection_modifyitems(config, items):
-    """Runs the `slow` tests first (otherwise in their usual order), so that with pytest-xdist
-    handing out one test at a time (`--maxschedchunk 1`, the README's command) no worker is
-    left with one long test at the end while the others idle."""
+    """Leaves out the `heavy` tests unless ``--heavy`` is given, and runs the `slow` tests first
+    (otherwise in their usual order), so that with pytest-xdist handing out one test at a time
+    (`--maxschedchunk 1`, the README's command) no worker is left with one long test at the end
+    while the others idle."""
+    if not config.getoption("--heavy"):
+        heavy = [item for item in items if item.get_closest_marker("heavy") is not None]
+        if heavy:
+            config.hook.pytest_deselected(items=heavy)
+            items[:] = [item for item in items if item.get_closest_marker("heavy") is None]
     items.sort(key=lambda item: item.get_closest_marker("slow") is None)
 
 

@@ -1,11 +1,11 @@
-"""An ice block floating at rest in still water (issue 5): a 917 kg/m³ rectangle of thickness
-t = 0.2 m, aspect ratios 1:1 and 4:1, placed at its Archimedes draft in a walled tank with
-0.4 m of water and 0.4 m of it on either side, relaxed for 1 s with the block free
+"""An ice block floating at rest in still water (issue 5): a 917 kg/m³ block of thickness
+t = 0.2 m, aspect ratios (width / thickness) 1:1 and 4:1 (a rectangle in 2D, a square slab in
+3D), placed at its Archimedes draft in a walled tank with 0.4 m of water and 0.4 m (2D) or
+0.2 m (3D) of it on either side, relaxed for 1 s with the block free
 (``Simulation.relax(free_bodies=True)``: it settles where the scheme's hydraulic force balances
-its weight), then run free for 1.5 s. Reference: Archimedes, draft / t
-= ρ_ice / ρ_water = 0.917; the issue's bounds: within 1% at two resolutions (t/8 and t/16),
-and no drift above 1% of its size per second (measured here against the thickness, the
-smaller size)."""
+its weight), then run free. Reference: Archimedes, draft / t = ρ_ice / ρ_water = 0.917; the
+issue's bounds: within 1% at two resolutions (t/8 and t/16 in 2D), and no drift above 1% of its
+size per second (measured here against the thickness, the smaller size)."""
 
 import math
 
@@ -14,25 +14,39 @@ import pytest
 
 import floe
 
-THICKNESS, DENSITY, DEPTH, MARGIN = 0.2, 917.0, 0.4, 0.4
+THICKNESS, DENSITY, DEPTH = 0.2, 917.0, 0.4
+#: Water on either side of the block [m] per dimension.
+MARGIN = {2: 0.4, 3: 0.2}
 
 
-def ice_scene(aspect: float, per_thickness: int, lift: float = 0.0):
-    """The tank, its water and the block centred at its draft (raised by ``lift`` m)."""
+def ice_scene(aspect: float, per_thickness: int, lift: float = 0.0, dim: int = 2):
+    """The tank, its water and the block centred at its draft (raised by ``lift`` m). Returns
+    the simulation, the block's index, the tank's plan area and the block's (m or m²)."""
     width, dx = aspect * THICKNESS, THICKNESS / per_thickness
-    tank = width + 2.0 * MARGIN
-    scene = floe.Scene(2, dx, threads=2)
-    scene.add_box_walls([0.0, 0.0], [tank, 1.3 * DEPTH])
-    scene.fill_box([0.0, 0.0], [tank, DEPTH])
+    tank = width + 2.0 * MARGIN[dim]
+    plan = [tank] * (dim - 1)
+    scene = floe.Scene(dim, dx, threads=2)
+    scene.add_box_walls([0.0] * dim, plan + [1.3 * DEPTH])
+    scene.fill_box([0.0] * dim, plan + [DEPTH])
     centre = DEPTH - 0.917 * THICKNESS + 0.5 * THICKNESS + lift
-    block = scene.add_box([0.5 * width, 0.5 * THICKNESS], [0.5 * tank, centre], density=DENSITY)
-    return scene.build(), block, tank, width
+    block = scene.add_box([0.5 * width] * (dim - 1) + [0.5 * THICKNESS],
+                          [0.5 * tank] * (dim - 1) + [centre], density=DENSITY)
+    return scene.build(), block, tank ** (dim - 1), width ** (dim - 1)
 
 
 def draft(sim, block, tank, width):
-    """Draft from the water volume: tank · level = Σω + width · draft, level = bottom + draft."""
-    bottom = sim.bodies["com"][block][1] - 0.5 * THICKNESS
+    """Draft from the water volume: tank · level = Σω + width · draft, level = bottom + draft
+    (tank and width are plan areas in 3D)."""
+    bottom = sim.bodies["com"][block][-1] - 0.5 * THICKNESS
     return (float(sim.weights.sum()) - tank * bottom) / (tank - width)
+
+
+def tilt(sim, block):
+    """The block's rotation angle [rad]: |θ| in 2D, 2 asin |q_xyz| in 3D."""
+    rotation = np.atleast_1d(sim.bodies["rotation"][block])
+    if rotation.size == 1:
+        return abs(float(rotation[0]))
+    return 2.0 * math.asin(min(1.0, float(np.linalg.norm(rotation[1:]))))
 
 
 def test_relax_with_free_bodies_lets_a_block_settle_and_leaves_it_at_rest():
@@ -64,30 +78,55 @@ def test_relax_with_free_bodies_refuses_a_prescribed_motion():
     assert sim.time == 0.0
 
 
-@pytest.mark.slow
-@pytest.mark.parametrize("per_thickness", [8, 16])
-@pytest.mark.parametrize("aspect", [1.0, 4.0])
-def test_ice_block_floats_at_its_archimedes_draft_and_stays_still(aspect, per_thickness):
-    """Measured (draft error, drift, largest tilt): 1:1 t/8 −0.61%, 0.038%/s, 0.005 rad; t/16
-    +0.06%, 0.032%/s, 0.004 rad; 4:1 t/8 −0.64%, 0.010%/s, 0.0003 rad; t/16 +0.38%, 0.005%/s,
-    0.0002 rad. (Before the cut-out spread the kept particles of a cut row, 1:1 tilted 0.09 rad
-    and 4:1 sank to +2.3% at both resolutions.)"""
-    sim, block, tank, width = ice_scene(aspect, per_thickness)
+def floats_at_rest(aspect, per_thickness, duration, dim=2):
+    """Relaxes the block free for 1 s, runs it for ``duration`` and returns the mean draft / t
+    over the second half, the drift (distance moved / duration / t, per second) and the largest
+    tilt."""
+    sim, block, tank, width = ice_scene(aspect, per_thickness, dim=dim)
     sim.relax(1.0, tau=0.1, free_bodies=True)
     start = sim.bodies["com"][block].copy()
     drafts, tilts = [], []
 
     def record(s):
         drafts.append((s.time, draft(s, block, tank, width)))
-        tilts.append(abs(float(s.bodies["rotation"][block])))
+        tilts.append(tilt(s, block))
 
-    duration = 1.5
     sim.run(duration, output_interval=0.05, callback=record)
     times, values = np.array(drafts).T
-    late = values[times > duration - 0.75].mean() / THICKNESS
+    late = values[times > 0.5 * duration].mean() / THICKNESS
     drift = np.linalg.norm(sim.bodies["com"][block] - start) / duration / THICKNESS
-    print(f"aspect {aspect}, t/{per_thickness}: draft/t {late:.4f} ({(late / 0.917 - 1) * 100:+.2f}%), "
-          f"drift {drift * 100:.3f}%/s, largest tilt {max(tilts):.4f} rad")
+    print(f"{dim}D aspect {aspect}, t/{per_thickness}: draft/t {late:.4f} "
+          f"({(late / 0.917 - 1) * 100:+.2f}%), drift {drift * 100:.3f}%/s, "
+          f"largest tilt {max(tilts):.4f} rad")
+    return late, drift, max(tilts)
+
+
+@pytest.mark.slow
+@pytest.mark.parametrize("per_thickness", [8, 16])
+@pytest.mark.parametrize("aspect", [1.0, 4.0])
+def test_ice_block_floats_at_its_archimedes_draft_and_stays_still(aspect, per_thickness):
+    """2D, run 1.5 s. Measured (draft error, drift, largest tilt): 1:1 t/8 −0.61%, 0.038%/s,
+    0.005 rad; t/16 +0.06%, 0.032%/s, 0.004 rad; 4:1 t/8 −0.64%, 0.010%/s, 0.0003 rad; t/16
+    +0.38%, 0.005%/s, 0.0002 rad. (Before the cut-out spread the kept particles of a cut row,
+    1:1 tilted 0.09 rad and 4:1 sank to +2.3% at both resolutions.)"""
+    late, drift, largest_tilt = floats_at_rest(aspect, per_thickness, 1.5)
     assert late == pytest.approx(0.917, rel=0.01)
     assert drift < 0.01
-    assert max(tilts) < math.radians(1.0)
+    assert largest_tilt < math.radians(1.0)
+
+
+@pytest.mark.slow
+@pytest.mark.heavy
+@pytest.mark.parametrize(("aspect", "per_thickness"), [(1.0, 8), (4.0, 6)])
+def test_3d_ice_block_floats_at_its_archimedes_draft_and_stays_still(aspect, per_thickness):
+    """3D slab, run 1 s (`heavy`: 10–20 min each on this project's 2-core machine, left out
+    unless `python -m pytest --heavy`; both passed in 17–19 min side by side on 2026-12-22).
+    Measured with the same scene, its relaxation in five 0.2 s parts (draft error, drift,
+    largest tilt): 1:1 t/8 −0.72%, 0.080%/s, 0.0057 rad (8.7k particles); 4:1 t/6 −0.42%, 0.27%/s,
+    0.0048 rad (12.4k). Not yet the issue's two resolutions each: 1:1 at t/6 reads −1.11%
+    (0.33%/s, 0.023 rad), and with only 0.1 m (3 Δx) of water beside it the block heaved
+    ±4% through the relaxation; t/12 and t/16 (31k–130k particles) were not run."""
+    late, drift, largest_tilt = floats_at_rest(aspect, per_thickness, 1.0, dim=3)
+    assert late == pytest.approx(0.917, rel=0.01)
+    assert drift < 0.01
+    assert largest_tilt < math.radians(1.0)
