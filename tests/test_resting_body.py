@@ -64,9 +64,11 @@ def resting(shape):
 def test_body_on_the_floor_stays_and_the_floor_carries_weight_minus_buoyancy(shape, tolerance):
     """2D at Δx = H/40 (disc with soft contact, box with hard contact), 2 s after a 0.5 s
     relaxation: the centre moves less than 1% of the size, and the contact force averaged over
-    the 2 s equals (ρ_b − ρ0) g V within `tolerance`. Measured 2026-12-18: disc 1.029 (hydraulic
-    0.972 ρ0 g V, drift 0.6 mm), box 0.996 (hydraulic 0.979, drift 0.09 mm). The issue asks 2%;
-    at twice the resolution the closure over-reads (disc 1.16, box 1.06 ρ0 g V), see film.rs."""
+    the 2 s equals (ρ_b − ρ0) g V within `tolerance`. Measured 2026-12-22: disc 1.054 (hydraulic
+    0.947 ρ0 g V, drift 0.6 mm), box 0.996 (hydraulic 0.979, drift 0.09 mm); before the
+    renormalised force was limited to well-conditioned particles the disc read 1.029 (0.972).
+    The issue asks 2%; at twice the resolution the closure over-reads (disc 1.16, box 1.06
+    ρ0 g V, measured before that limit), see film.rs."""
     rows, volume, size = resting(shape)
     drift = np.linalg.norm(rows[:, 1:3] - rows[0, 1:3], axis=1).max()
     expected = (RHO_BODY - RHO) * G * volume

@@ -22,7 +22,8 @@
 //! it the same way (a film continues the pressure of the water it opens into).
 //!
 //! Measured (2D, 0.5 m of water, 2000 kg/m³, hydraulic force over ρ0 g V): a disc of radius
-//! 8 Δx 0.965 and 16 Δx 1.16; a box of 16 × 8 Δx 0.981 and 32 × 16 Δx 1.06. A buoyancy is the
+//! 8 Δx 0.947 and 16 Δx 1.16; a box of 16 × 8 Δx 0.979 and 32 × 16 Δx 1.06 (the finer two
+//! before the renormalised force was limited to well-conditioned particles). A buoyancy is the
 //! small difference of large pressures (here ρ0 g H under the body against ρ0 g V / width), and
 //! the particles' pressures read the water 1–4% differently from the elements' loads near a
 //! wall, depending on resolution: the closure does not converge yet (issue 5). Shifting `p_f`
