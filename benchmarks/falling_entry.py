@@ -4,7 +4,10 @@ released 5 cm above the water (``dropped``, the test case), with its lowest corn
 optionally with another wall treatment or spacing. Prints the submerged fraction over time
 (Archimedes: 0.5), the mean over the last 0.5 s, and at the end the head ``p/(ρ0 g) + z`` of the
 particles within 1.25 Δx of the square above that of the water at the same height away from it
-(|x − x_c| > 0.15 m), which is what holds a dropped square up.
+(|x − x_c| > 0.15 m), which is what holds a dropped square up, and how the consistent walls see
+the first row of particles below the square's centre (within Δx of it): its kernel fraction's
+shortfall γ − Σ_b ω_b W_ab (lattice value about −0.05 to 0 at a wall, +0.09 to +0.2 under a free
+surface) and the weight of its renormalised pressure force.
 
     python benchmarks/falling_entry.py dropped touching placed --dx 0.01 --duration 3 --threads 2
 """
@@ -52,17 +55,31 @@ def head_excess(sim, square: int, dx: float) -> float:
     return float(np.mean(excess)) if excess else math.nan
 
 
-def run_case(case: str, args) -> tuple[dict, float]:
-    """The time series of :func:`floe.falling.run` for `case` and the head excess at its end."""
+def first_row(sim, square: int, dx: float) -> tuple[float, float, int]:
+    """Mean shortfall γ − kernel fraction and mean renormalised weight of the particles within
+    Δx of the square and below its centre, and their number."""
+    x = sim.positions
+    centre = sim.bodies["com"][square]
+    angle = float(sim.bodies["rotation"][square])
+    row = (distance_to_square(x, centre, angle) < dx) & (x[:, 1] < centre[1])
+    state = sim.near_wall_state()
+    shortfall = state["fluid_fraction"] - state["kernel_fraction"]
+    return float(shortfall[row].mean()), float(state["renormalised_weight"][row].mean()), int(row.sum())
+
+
+def run_case(case: str, args) -> tuple[dict, dict]:
+    """The time series of :func:`floe.falling.run` for `case`, and the head excess and first-row
+    state at its end."""
     drop, tilt = CASES[case]
     found = {}
 
     def measure(sim, square):
         found["excess"] = head_excess(sim, square, args.dx)
+        found["row"] = first_row(sim, square, args.dx)
 
     result = falling.run(500.0, dx=args.dx, duration=args.duration, threads=args.threads, drop=drop,
                          tilt=tilt, walls=args.walls, at_end=measure)
-    return result, found["excess"]
+    return result, found
 
 
 def main() -> None:
@@ -74,7 +91,8 @@ def main() -> None:
     parser.add_argument("--threads", type=int, default=0)
     args = parser.parse_args()
     for case in args.cases:
-        result, excess = run_case(case, args)
+        result, found = run_case(case, args)
+        shortfall, weight, count = found["row"]
         state = falling.rest_state(result)
         times, submerged = result["times"], result["submerged"]
         series = "  ".join(f"{t:.1f} s: {submerged[np.argmin(abs(times - t))]:.3f}"
@@ -82,8 +100,9 @@ def main() -> None:
         speed = result["particles"] * result["steps"] / result["wall"]
         print(f"{case} ({args.walls}, dx {args.dx}): submerged {series}; "
               f"last 0.5 s {state['submerged']:.3f}, angle {state['angle']:.1f}°; "
-              f"head next to it +{1000 * excess:.1f} mm; {result['particles']} particles, "
-              f"{result['steps']} steps, {speed:.3g} particle-updates/s")
+              f"head next to it {1000 * found['excess']:+.1f} mm; first row ({count}): γ − kernel "
+              f"fraction {shortfall:+.3f}, renormalised weight {weight:.2f}; "
+              f"{result['particles']} particles, {result['steps']} steps, {speed:.3g} particle-updates/s")
 
 
 if __name__ == "__main__":

@@ -211,3 +211,34 @@ def test_dam_break_impermeable_at_large_cfl(cfl):
     sim, m0, outside, height = dam_break(2, 2, cfl, 20)
     assert outside == 0.0
     assert abs(sim.total_mass() - m0) / m0 < 1e-12
+
+
+def test_near_wall_state_tells_wall_rows_from_free_surface_rows():
+    """`near_wall_state` of a still 2D tank at H/20 as built (regular lattice): away from walls
+    γ = 1; in the bottom row the particles' kernel fraction matches the walls' γ within 0.05
+    (lattice values −0.05 to 0, rhs.rs) and the pressure force is renormalised; in the top row
+    the kernel fraction falls short of γ (the free surface: +0.09 to +0.2 on the lattice) and the
+    force is conservative. With the conservative walls γ = 1 and nothing is renormalised."""
+    from conftest import tank_scene
+
+    scene, _ = tank_scene(2, 0.2, 20)
+    sim = scene.build()
+    dx, reach = 0.01, 2.6 * 0.01
+    x, z = sim.positions.T
+    state = sim.near_wall_state()
+    gamma, kernel, weight = (state[k] for k in ("fluid_fraction", "kernel_fraction", "renormalised_weight"))
+    assert gamma.shape == kernel.shape == weight.shape == (sim.n_particles,)
+    interior = (x > reach) & (x < 0.2 - reach) & (z > reach)
+    np.testing.assert_allclose(gamma[interior], 1.0, atol=1e-12)
+    bottom = (z < dx) & (x > reach) & (x < 0.2 - reach)
+    assert np.all(gamma[bottom] < 0.9)
+    assert np.all(np.abs(gamma[bottom] - kernel[bottom]) <= 0.05)
+    np.testing.assert_allclose(weight[bottom], 1.0)
+    top = z > 0.2 - dx
+    assert np.all(gamma[top] - kernel[top] > 0.06)
+    np.testing.assert_allclose(weight[top], 0.0)
+
+    scene, _ = tank_scene(2, 0.2, 20, walls="conservative")
+    state = scene.build().near_wall_state()
+    np.testing.assert_allclose(state["fluid_fraction"], 1.0)
+    np.testing.assert_allclose(state["renormalised_weight"], 0.0)

@@ -98,6 +98,7 @@ class _Simulation:
     def wall_loads(
         self, reference: list[float]
     ) -> tuple[npt.NDArray[np.float64], npt.NDArray[np.float64]]: ...
+    def near_wall_state(self) -> dict[str, npt.NDArray[np.float64]]: ...
     def derivatives(
         self,
     ) -> tuple[

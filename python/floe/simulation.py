@@ -217,6 +217,15 @@ class Simulation(CheckpointMixin):
         ref = [0.0] * self.dim if reference is None else point("reference", reference, self.dim)
         return self._core.wall_loads(ref)
 
+    def near_wall_state(self) -> dict:
+        """How the walls see every particle in the current state (a diagnostic): a dict of (n,)
+        arrays ``fluid_fraction`` (γ, the part of the kernel support its walls leave),
+        ``kernel_fraction`` (Σ_b ω_b W_ab over its value on the regular lattice, the particles'
+        own estimate of γ) and ``renormalised_weight`` (1 where the pressure force is taken in
+        renormalised form, 0 where in conservative form: a particle whose kernel fraction falls
+        short of γ by more than 0.06 counts as next to a free surface). Away from walls γ = 1."""
+        return self._core.near_wall_state()
+
     def derivatives(self):
         """Right-hand side of the current state: (dx/dt, dω/dt, dm/dt, d(mu)/dt)."""
         return self._core.derivatives()

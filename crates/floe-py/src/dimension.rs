@@ -554,6 +554,17 @@ macro_rules! dimension_bindings {
                 fn body_element_ranges(&self) -> Vec<(usize, usize)> {
                     self.inner.coupling.as_ref().map_or(Vec::new(), |c| c.element_ranges.iter().map(|r| (r.start, r.end)).collect())
                 }
+                /// How the consistent walls see every particle in the current state: dict of
+                /// `fluid_fraction`, `kernel_fraction` and `renormalised_weight` arrays (n,).
+                fn near_wall_state<'py>(&mut self, py: Python<'py>) -> PyResult<Bound<'py, pyo3::types::PyDict>> {
+                    let sim = &mut self.inner;
+                    let state = py.detach(|| sim.near_wall_state());
+                    let out = pyo3::types::PyDict::new(py);
+                    out.set_item("fluid_fraction", PyArray1::from_vec(py, state.fluid_fraction))?;
+                    out.set_item("kernel_fraction", PyArray1::from_vec(py, state.kernel_fraction))?;
+                    out.set_item("renormalised_weight", PyArray1::from_vec(py, state.renormalised_weight))?;
+                    Ok(out)
+                }
                 /// Right-hand side of the current state: (dx/dt, dω/dt, dm/dt, d(mu)/dt).
                 fn derivatives<'py>(&mut self, py: Python<'py>) -> PyResult<(Bound<'py, PyArray2<f64>>, Bound<'py, PyArray1<f64>>, Bound<'py, PyArray1<f64>>, Bound<'py, PyArray2<f64>>)> {
                     let sim = &mut self.inner;

@@ -68,6 +68,22 @@ pub struct RhsSummary {
     pub interacting_pairs: usize,
 }
 
+/// How the consistent walls see every particle in the last prepared state (diagnostics: which
+/// particles take the renormalised pressure force, and why).
+#[derive(Clone, Debug, Default)]
+pub struct NearWallState {
+    /// γ_a, the fluid fraction of the particle's support that its walls leave (1 away from
+    /// walls; 1 for every particle with the conservative walls).
+    pub fluid_fraction: Vec<f64>,
+    /// `Σ_b ω_b W_ab` (the particle itself included) over its regular-lattice value: the
+    /// particles' own estimate of the same fraction. Below γ_a by more than 0.06 the particle
+    /// counts as next to a free surface (the renormalised force is blended out from 0.02).
+    pub kernel_fraction: Vec<f64>,
+    /// β_a, the weight of the renormalised pressure force (1: renormalised, 0: conservative;
+    /// all 0 unless the walls are consistent).
+    pub renormalised_weight: Vec<f64>,
+}
+
 /// The fluid scheme with its settings and its per-stage work arrays.
 #[derive(Clone, Debug)]
 pub struct FluidSolver {
@@ -388,6 +404,18 @@ impl FluidSolver {
             }
         });
         self.approach = approach;
+    }
+
+    /// The [`NearWallState`] of the last prepared state.
+    pub fn near_wall_state(&self) -> NearWallState {
+        let n = self.gamma.len();
+        let mut renormalised_weight = self.blend.clone();
+        renormalised_weight.resize(n, 0.0);
+        NearWallState {
+            fluid_fraction: self.gamma.clone(),
+            kernel_fraction: self.grads.kernel_fraction.iter().take(n).map(|k| k / self.lattice.shepard).collect(),
+            renormalised_weight,
+        }
     }
 
     fn context<'a>(&'a self, particles: &'a Particles) -> FluxContext<'a> {

@@ -6,7 +6,7 @@ use super::sph::elements::Elements;
 use super::sph::neighbours::{CellGrid, NeighbourList, PairNumbering};
 use super::sph::particles::{Derivatives, Particles};
 use super::sph::periodic::Periodicity;
-use super::sph::rhs::{FluidSolver, RhsSummary};
+use super::sph::rhs::{FluidSolver, NearWallState, RhsSummary};
 use super::body::Motion;
 use super::coupling::BodyCoupling;
 use super::dem::{non_finite_body, STAGES};
@@ -762,6 +762,15 @@ impl Simulation {
                 WallLoad { force, moment: torque }
             })
             .collect()
+    }
+
+    /// How the consistent walls see every particle in the current state (fluid fraction,
+    /// kernel fraction, weight of the renormalised pressure force): a diagnostic.
+    pub fn near_wall_state(&mut self) -> NearWallState {
+        self.with_own_lists(|sim| {
+            sim.evaluate(None);
+            sim.solver.near_wall_state()
+        })
     }
 
     /// The right-hand side of the current state (for tests of conservation and of loads).
