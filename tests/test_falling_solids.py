@@ -49,8 +49,9 @@ def test_light_square_floats_corner_down():
 # It is the entry, however gentle (released with its corner touching the water: 0.41), with
 # every wall treatment: the particles within 1.25 Δx of the square are left with about ρg·5 mm
 # more head than the water beside them, 6-9 mm in the first row (benchmarks/falling_entry.py;
-# README, "Not yet right"). Open in issue 5; these two checks are expected to fail until that
-# is fixed.
+# README, "Not yet right"). That first row is left sparse by the entry (kernel fraction
+# 0.12-0.19 short of γ, so taken for free surface). Open in issue 5; these two checks are
+# expected to fail until that is fixed.
 FLOATS_HIGH = "a dropped square floats high (issue 5): 0.39 submerged at 500 kg/m³, 12% out at 1000"
 
 
