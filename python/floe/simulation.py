@@ -208,7 +208,14 @@ class Simulation(CheckpointMixin):
         return np.asarray(self._core.total_momentum())
 
     def element_pressures(self) -> np.ndarray:
-        """Pressure on every wall element (thesis eq. 3.73) [Pa]."""
+        """Pressure on every wall element (thesis eq. 3.73) [Pa]: the normal component of the
+        load the fluid puts on it over its size. With the consistent walls an element's load
+        also has a part along its face (the renormalisation's excess, charged to the elements in
+        proportion to their kernel gradients), so Σ p s n over a body is not its hydraulic force
+        (the 500 kg/m³ square of :mod:`floe.falling` placed half submerged, after 1 s: 48.8 N/m
+        up and 6.8 N/m sideways from the pressures, 50.4 N/m up and 0.03 N/m sideways in
+        full); take forces from
+        :meth:`wall_loads` and ``bodies``/the body time series, which include that part."""
         return self._core.element_pressures()
 
     def wall_loads(self, reference=None):
