@@ -76,6 +76,7 @@ def test_state_arrays_have_the_documented_shapes_and_dtypes(dim):
     assert sim.element_walls.shape == (k,) and sim.element_walls.dtype == np.uint32
     assert np.all(sim.element_walls == 0) and sim.wall_names == ["tank"]
     assert sim.element_pressures().shape == (k,)
+    assert sim.element_forces().shape == (k, dim)
 
     assert sim.total_momentum().shape == (dim,)
     assert sim.total_mass() == pytest.approx(sim.mass.sum(), rel=1e-12)

@@ -242,3 +242,26 @@ def test_near_wall_state_tells_wall_rows_from_free_surface_rows():
     state = scene.build().near_wall_state()
     np.testing.assert_allclose(state["fluid_fraction"], 1.0)
     np.testing.assert_allclose(state["renormalised_weight"], 0.0)
+
+
+def test_element_forces_add_up_to_the_wall_loads():
+    """`element_forces` of a fixed square half submerged after 0.05 s: over each wall they sum
+    to its `wall_loads` force (to round-off), their normal part over the element size is
+    `element_pressures` with the sign of a pressure (positive pushes into the wall, the normals
+    pointing into the fluid), and on the square the part along the faces is not zero, which is
+    why pressures alone do not give a body's force with the consistent walls."""
+    centre = np.array([0.5, 1.0])
+    box = centre + 0.15 * np.array([[-1.0, -1.0], [1.0, -1.0], [1.0, 1.0], [-1.0, 1.0]])
+    sim = tank_with_body(box, n_depth=20)
+    sim.run(0.05)
+    forces = sim.element_forces()
+    walls = sim.element_walls
+    totals, _ = sim.wall_loads(centre)
+    for w in range(len(sim.wall_names)):
+        np.testing.assert_allclose(forces[walls == w].sum(axis=0), totals[w], rtol=1e-9,
+                                   atol=1e-9 * np.abs(totals[w]).max())
+    normals, sizes = sim.element_normals, sim.element_sizes
+    normal_part = np.einsum("kd,kd->k", forces, normals)
+    np.testing.assert_allclose(-normal_part / sizes, sim.element_pressures(), rtol=1e-9, atol=1e-6)
+    tangential = forces - normal_part[:, None] * normals
+    assert np.abs(tangential[walls == 1]).sum() > 1e-3 * np.abs(forces[walls == 1]).sum()

@@ -215,8 +215,15 @@ class Simulation(CheckpointMixin):
         (the 500 kg/m³ square of :mod:`floe.falling` placed half submerged, after 1 s: 48.8 N/m
         up and 6.8 N/m sideways from the pressures, 50.4 N/m up and 0.03 N/m sideways in
         full); take forces from
-        :meth:`wall_loads` and ``bodies``/the body time series, which include that part."""
+        :meth:`element_forces`, :meth:`wall_loads` and the body time series, which include
+        that part."""
         return self._core.element_pressures()
+
+    def element_forces(self) -> np.ndarray:
+        """(elements, dim) force of the fluid on every wall element in the current state [N, or
+        N/m in 2D]: summed over a wall's elements it is that wall's force in :meth:`wall_loads`,
+        its normal component over the element's size is :meth:`element_pressures`."""
+        return self._core.element_forces()
 
     def wall_loads(self, reference=None):
         """(forces, moments) of the fluid on every wall (3.74): forces (walls, dim); moments
