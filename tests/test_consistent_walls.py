@@ -218,7 +218,8 @@ def test_near_wall_state_tells_wall_rows_from_free_surface_rows():
     γ = 1; in the bottom row the particles' kernel fraction matches the walls' γ within 0.05
     (lattice values −0.05 to 0, rhs.rs) and the pressure force is renormalised; in the top row
     the kernel fraction falls short of γ (the free surface: +0.09 to +0.2 on the lattice) and the
-    force is conservative. With the conservative walls γ = 1 and nothing is renormalised."""
+    force is conservative. With the conservative walls γ = 1 and nothing is renormalised, and at
+    first order with them the kernel fraction is not computed (NaN)."""
     from conftest import tank_scene
 
     scene, _ = tank_scene(2, 0.2, 20)
@@ -242,6 +243,13 @@ def test_near_wall_state_tells_wall_rows_from_free_surface_rows():
     state = scene.build().near_wall_state()
     np.testing.assert_allclose(state["fluid_fraction"], 1.0)
     np.testing.assert_allclose(state["renormalised_weight"], 0.0)
+    assert np.all(np.isfinite(state["kernel_fraction"]))
+
+    scene, _ = tank_scene(2, 0.2, 20, walls="conservative", order=1)
+    sim = scene.build()
+    state = sim.near_wall_state()
+    assert state["kernel_fraction"].shape == (sim.n_particles,)
+    assert np.all(np.isnan(state["kernel_fraction"]))
 
 
 def test_element_forces_add_up_to_the_wall_loads():

@@ -237,7 +237,9 @@ class Simulation(CheckpointMixin):
         ``kernel_fraction`` (Σ_b ω_b W_ab over its value on the regular lattice, the particles'
         own estimate of γ) and ``renormalised_weight`` (1 where the pressure force is taken in
         renormalised form, 0 where in conservative form: a particle whose kernel fraction falls
-        short of γ by more than 0.06 counts as next to a free surface). Away from walls γ = 1."""
+        short of γ by more than 0.06 counts as next to a free surface). Away from walls γ = 1.
+        The kernel fraction is NaN where the scheme does not compute it (first order with the
+        conservative walls)."""
         return self._core.near_wall_state()
 
     def derivatives(self):

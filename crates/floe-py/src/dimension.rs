@@ -516,9 +516,8 @@ macro_rules! dimension_bindings {
                 /// Force (elements, dim) of the fluid on every element in the current state.
                 fn element_forces<'py>(&mut self, py: Python<'py>) -> PyResult<Bound<'py, PyArray2<f64>>> {
                     let sim = &mut self.inner;
-                    let loads = py.detach(|| sim.element_loads());
-                    let forces: Vec<f64> = loads.iter().flat_map(|l| (-l).iter().copied().collect::<Vec<_>>()).collect();
-                    to_array2(py, forces, DIM)
+                    let forces = py.detach(|| sim.element_forces());
+                    to_array2(py, flat(&forces), DIM)
                 }
                 /// Force (walls, dim) and moment about `reference` of the fluid on every wall.
                 fn wall_loads<'py>(&mut self, py: Python<'py>, reference: Vec<f64>) -> PyResult<(Bound<'py, PyArray2<f64>>, Bound<'py, PyArray2<f64>>)> {

@@ -78,6 +78,7 @@ pub struct NearWallState {
     /// `Σ_b ω_b W_ab` (the particle itself included) over its regular-lattice value: the
     /// particles' own estimate of the same fraction. Below γ_a by more than 0.06 the particle
     /// counts as next to a free surface (the renormalised force is blended out from 0.02).
+    /// NaN where the scheme does not compute it (first order with the conservative walls).
     pub kernel_fraction: Vec<f64>,
     /// β_a, the weight of the renormalised pressure force (1: renormalised, 0: conservative;
     /// all 0 unless the walls are consistent).
@@ -411,11 +412,12 @@ impl FluidSolver {
         let n = self.gamma.len();
         let mut renormalised_weight = self.blend.clone();
         renormalised_weight.resize(n, 0.0);
-        NearWallState {
-            fluid_fraction: self.gamma.clone(),
-            kernel_fraction: self.grads.kernel_fraction.iter().take(n).map(|k| k / self.lattice.shepard).collect(),
-            renormalised_weight,
-        }
+        let kernel_fraction = if self.grads.kernel_fraction.len() == n {
+            self.grads.kernel_fraction.iter().map(|k| k / self.lattice.shepard).collect()
+        } else {
+            vec![f64::NAN; n]
+        };
+        NearWallState { fluid_fraction: self.gamma.clone(), kernel_fraction, renormalised_weight }
     }
 
     fn context<'a>(&'a self, particles: &'a Particles) -> FluxContext<'a> {

@@ -744,18 +744,25 @@ impl Simulation {
         loads.iter().enumerate().map(|(k, l)| l.dot(&self.elements.normal[k]) / self.elements.size[k]).collect()
     }
 
-    /// Force and moment about `reference` of the fluid on every wall (3.74): the opposite of the
-    /// momentum its elements give the fluid, so the walls receive exactly minus the non-gravity
-    /// force on the fluid.
+    /// Force of the fluid on every element: the opposite of the momentum the element gives the
+    /// fluid. With the consistent walls it has a part along the element's face, so its normal
+    /// part alone ([`Simulation::element_pressures`]) does not add up to a wall's force.
+    pub fn element_forces(&mut self) -> Vec<Vector> {
+        self.element_loads().iter().map(|l| -l).collect()
+    }
+
+    /// Force and moment about `reference` of the fluid on every wall (3.74): the sum of its
+    /// [`Simulation::element_forces`], so the walls receive exactly minus the non-gravity force
+    /// on the fluid.
     pub fn wall_loads(&mut self, reference: &Vector) -> Vec<WallLoad> {
-        let loads = self.element_loads();
+        let forces = self.element_forces();
         self.walls
             .iter()
             .map(|w| {
                 let mut force = Vector::zeros();
                 let mut torque = AngularVector::default();
                 for k in w.elements.clone() {
-                    let f = -loads[k];
+                    let f = forces[k];
                     force += f;
                     torque += moment(&(self.elements.position[k] - reference), &f);
                 }
