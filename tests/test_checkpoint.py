@@ -9,11 +9,30 @@ import floe
 from floe.checkpoint import load_checkpoint, read_checkpoint, save_checkpoint
 
 
-def dam_break(dim, threads=2):
+def dam_break_scene(dim, threads=2):
     dx = 0.02 if dim == 2 else 0.05
     scene = floe.Scene(dim, dx, threads=threads)
     scene.add_box_walls([0.0] * dim, [0.9] + [0.3] * (dim - 2) + [0.6])
     scene.fill_box([0.0] * dim, [0.6] + [0.3] * (dim - 2) + [0.3])
+    return scene
+
+
+def dam_break(dim, threads=2):
+    return dam_break_scene(dim, threads).build()
+
+
+def bodies_in_the_dam_break(dim, threads=2, motion="dynamic"):
+    """The dam break with a light ball thrown into the water (it moves fast enough for its
+    particle–element lists to be rebuilt on their own) and a heavy ball on a hard floor (a
+    contact wall) under water, whose warm-started contact impulses cross the restart (with
+    ``motion="fixed"``, the same scene with both balls held)."""
+    scene = dam_break_scene(dim, threads)
+    up = [0.0] * (dim - 1) + [1.0]
+    scene.add_half_space([0.0] * dim, up)
+    held = motion == "fixed"
+    scene.add_ball(0.05, [0.15] * (dim - 1) + [0.4], density=None if held else 500.0, motion=motion,
+                   velocity=None if held else [2.0] + [0.0] * (dim - 2) + [-2.0])
+    scene.add_ball(0.06, [0.4] * (dim - 1) + [0.0601], density=None if held else 2000.0, motion=motion)
     return scene.build()
 
 
@@ -69,6 +88,48 @@ def test_bad_checkpoints_raise_value_error_naming_the_entry(tmp_path):
     assert np.array_equal(sim.positions, before)
     with pytest.raises(ValueError, match="dim 2 is not 3"):
         load_checkpoint(dam_break(3), path)
+
+
+def fluid_and_body_arrays(sim):
+    state = sim.bodies
+    keys = ("com", "rotation", "velocity", "angular_velocity")
+    return dict(arrays(sim), elements=sim.element_positions, **{f"body_{k}": state[k] for k in keys})
+
+
+@pytest.mark.parametrize("dim", [2, 3])
+def test_restart_with_moving_bodies_gives_the_same_trajectory(dim, tmp_path):
+    """Bodies in the fluid: their states, their contacts and the particle–element lists (rebuilt
+    on their own as the bodies move) cross the file."""
+    check_restart(bodies_in_the_dam_break, dim, lambda s, n: s.steps(n), 300, fluid_and_body_arrays,
+                  tmp_path / "bodies_in_fluid.npz")
+
+
+def test_body_states_in_a_checkpoint_must_fit_the_scene(tmp_path):
+    """A checkpoint of the scene with its balls held has no body states, and the scene with
+    them free refuses it (and the other way round); body entries of the wrong length are named."""
+    moving, held = bodies_in_the_dam_break(2), bodies_in_the_dam_break(2, motion="fixed")
+    moving.steps(3)
+    held.steps(3)
+    moving.save_checkpoint(tmp_path / "moving.npz")
+    held.save_checkpoint(tmp_path / "held.npz")
+    before = moving.bodies["com"].copy()
+    with pytest.raises(ValueError, match="no body states"):
+        load_checkpoint(moving, tmp_path / "held.npz")
+    with pytest.raises(ValueError, match="no body moves"):
+        load_checkpoint(held, tmp_path / "moving.npz")
+    good = read_checkpoint(tmp_path / "moving.npz")
+    cases = {
+        "body states": dict(good, com=good["com"][:-1], rotation=good["rotation"][:-1],
+                            velocity=good["velocity"][:-1], angular_velocity=good["angular_velocity"][:-1]),
+        "velocity": dict(good, velocity=good["velocity"][:-1]),
+        "element_list_origin": dict(good, element_list_origin=good["element_list_origin"][:-1]),
+    }
+    for name, state in cases.items():
+        bad = tmp_path / "bad.npz"
+        np.savez(bad, **{k: np.asarray(v) for k, v in state.items()})
+        with pytest.raises(ValueError, match=name):
+            load_checkpoint(moving, bad)
+    assert np.array_equal(moving.bodies["com"], before)
 
 
 def soft_column(dim, threads=2):

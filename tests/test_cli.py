@@ -25,6 +25,15 @@ def fluid_scene() -> floe.Scene:
     return scene
 
 
+def floating_scene() -> floe.Scene:
+    """The dam break of :func:`fluid_scene` with a light disc floating on it and a hard floor
+    (a contact wall, without elements)."""
+    scene = fluid_scene()
+    scene.add_half_space([0.0, 0.0], [0.0, 1.0])
+    scene.add_ball(0.03, [0.1, 0.15], density=500.0)
+    return scene
+
+
 def body_scene() -> floe.BodyScene:
     """A disc and a box falling onto a floor (2D)."""
     scene = floe.BodyScene(2, threads=1)
@@ -81,7 +90,7 @@ def test_floe_run_writes_the_fluid_series_and_final_state(tmp_path):
     assert list(final["wall_names"]) == sim.wall_names
 
 
-@pytest.mark.parametrize("make", [fluid_scene, body_scene])
+@pytest.mark.parametrize("make", [fluid_scene, floating_scene, body_scene])
 def test_floe_run_resumes_from_its_checkpoint_bit_for_bit(make, tmp_path):
     """0 → 0.012 s, then --resume to 0.02 s, ends in the state of one run 0 → 0.02 s (the same
     output times, so the same steps), and nothing of the first part is lost: the series CSV and
@@ -114,6 +123,26 @@ def test_floe_run_resumes_from_its_checkpoint_bit_for_bit(make, tmp_path):
     too_late = floe_cli("run", path, "--until", 0.01, "--out", part, "--quiet", "--resume",
                         part / "scene_checkpoint.npz")
     assert too_late.returncode == 2 and "--until" in too_late.stderr
+
+
+def test_floe_run_of_a_floating_body_writes_its_motion(tmp_path):
+    """A fluid scene with bodies: the series holds the centre of mass and velocity of the body
+    in the water (not of the contact wall), the final state the bodies' state, as in code."""
+    path = tmp_path / "float.toml"
+    floating_scene().to_toml(path)
+    done = floe_cli("run", path, "--until", 0.01, "--interval", 0.005, "--out", tmp_path, "--quiet")
+    assert done.returncode == 0, done.stderr
+    header, rows = read_series(tmp_path / "float_series.csv")
+    assert header[-4:] == ["body1_x", "body1_z", "body1_vx", "body1_vz"]
+    assert not any(h.startswith("body0_") for h in header)
+    sim = floating_scene().build()
+    sim.run(0.01, output_interval=0.005)
+    state = sim.bodies
+    np.testing.assert_array_equal(rows[-1, -4:], np.concatenate([state["com"][1], state["velocity"][1]]))
+    assert rows[-1, -1] != rows[0, -1]
+    final = np.load(tmp_path / "float_final.npz")
+    for key, value in state.items():
+        np.testing.assert_array_equal(final[f"body_{key}"], value, err_msg=key)
 
 
 def test_floe_run_writes_the_body_series_with_the_default_interval(tmp_path):

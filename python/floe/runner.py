@@ -4,10 +4,14 @@ Outputs in ``--out`` (default ``results/``), named after the scene file's stem:
 
 * ``<stem>_series.csv``: one row at the start and one every ``--interval`` seconds (default
   until/100) and at the end. Fluid scenes: ``time, steps, total_mass, kinetic_energy,
-  max_speed`` and the force of the water on every wall (``wall<i>_<name>_f<axis>``); body
-  scenes: ``time, steps`` and the centre of mass and velocity of every body that is not a wall
-  (``body<i>_<axis>``, ``body<i>_v<axis>``; half-spaces, meshes and polylines are left out).
-* ``<stem>_final.npz``: the final state (also written when the run stops early).
+  max_speed``, the force of the water on every wall (``wall<i>_<name>_f<axis>``) and the
+  centre of mass and velocity of every body in the water (``body<i>_<axis>``,
+  ``body<i>_v<axis>``; contact walls are left out); body scenes: ``time, steps`` and the centre
+  of mass and velocity of every body that is not a wall (``body<i>_<axis>``,
+  ``body<i>_v<axis>``; half-spaces, meshes and polylines are left out).
+* ``<stem>_final.npz``: the final state (also written when the run stops early); for a fluid
+  scene with bodies also their state (``body_com``, ``body_velocity``, … as
+  :attr:`floe.Simulation.bodies`).
 * ``<stem>_checkpoint.npz``: a checkpoint of that state; ``--resume`` continues from one (the
   resumed run is the same, bit for bit, as one that never stopped).
 * with ``--vtk``: a VTK time series (``<stem>.pvd`` and its frames) at the same times, written
@@ -150,21 +154,33 @@ def series_columns(sim):
 
 
 def _fluid_columns(sim):
-    """Fluid series: time, steps, total mass, kinetic energy, max speed, wall forces."""
+    """Fluid series: time, steps, total mass, kinetic energy, max speed, wall forces, and the
+    centre of mass and velocity of every body in the water (contact walls left out)."""
+    axes = _axes(sim.dim)
     columns = ["time", "steps", "total_mass", "kinetic_energy", "max_speed"]
     for i, name in enumerate(sim.wall_names):
-        columns += [f"wall{i}_{name}_f{a}" for a in _axes(sim.dim)]
+        columns += [f"wall{i}_{name}_f{a}" for a in axes]
+    wet = _wet_bodies(sim)
+    for i in wet:
+        columns += [f"body{i}_{a}" for a in axes] + [f"body{i}_v{a}" for a in axes]
 
     def row(s) -> list:
         u, m = s.velocities, s.mass
         speed2 = np.sum(u * u, axis=1)
         forces, _ = s.wall_loads()
         max_speed = float(np.sqrt(speed2.max())) if speed2.size else 0.0
+        bodies = s.bodies
+        motion = np.concatenate([bodies["com"][wet], bodies["velocity"][wet]], axis=1).ravel()
         return [repr(s.time), s.step_count, repr(s.total_mass()),
                 repr(float(0.5 * np.dot(m, speed2))), repr(max_speed),
-                *(repr(float(x)) for x in np.ravel(forces))]
+                *(repr(float(x)) for x in np.ravel(forces)), *(repr(float(x)) for x in motion)]
 
     return columns, row
+
+
+def _wet_bodies(sim) -> list[int]:
+    """The bodies of a fluid simulation that carry boundary elements (not contact walls)."""
+    return [i for i in range(sim.n_bodies) if sim.body_elements(i).stop > sim.body_elements(i).start]
 
 
 def _body_columns(sim):
@@ -192,6 +208,7 @@ def final_state(sim) -> dict[str, np.ndarray]:
             velocities=sim.velocities, pressure=sim.pressure, density=sim.density, mass=sim.mass,
             weights=sim.weights, ids=sim.ids, wall_names=np.array(sim.wall_names, dtype=str),
             wall_forces=forces, wall_moments=moments, element_pressures=sim.element_pressures(),
+            **({f"body_{k}": np.asarray(v) for k, v in sim.bodies.items()} if sim.n_bodies else {}),
         )
     return dict(
         time=sim.time, steps=sim.steps, kinds=np.array(sim.kinds, dtype=str),

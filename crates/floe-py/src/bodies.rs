@@ -471,6 +471,119 @@ macro_rules! body_bindings {
             }
 
             /// Rigid bodies and contacts without fluid (use `floe.BodySimulation`).
+            /// Writes the bodies' `states` into the checkpoint dict `d`: `com`, `rotation` (as
+            /// stored, for an exact round trip), `velocity`, `angular_velocity`.
+            pub fn put_states(d: &Bound<'_, pyo3::types::PyDict>, states: &[BodyState]) -> PyResult<()> {
+                let py = d.py();
+                let rotations: Vec<f64> = states.iter().flat_map(|s| h::raw_rotation(&s.rotation)).collect();
+                d.set_item("com", to_array2(py, flat(states.iter().map(|s| &s.com)), DIM)?)?;
+                d.set_item("rotation", to_array2(py, rotations, h::RAW_ROTATION_LEN)?)?;
+                d.set_item("velocity", to_array2(py, flat(states.iter().map(|s| &s.velocity)), DIM)?)?;
+                let w: Vec<f64> = states.iter().flat_map(|s| angular_components(&s.angular_velocity)).collect();
+                d.set_item("angular_velocity", to_array2(py, w, ANGULAR_DIM)?)
+            }
+
+            fn vectors_of(state: &Bound<'_, pyo3::types::PyDict>, key: &str) -> PyResult<Vec<Vector>> {
+                Ok(crate::checkpoint::rows_of(state, key, DIM)?.iter().map(|r| h::vector(r)).collect())
+            }
+
+            fn rotations_of(state: &Bound<'_, pyo3::types::PyDict>, key: &str) -> PyResult<Vec<Rotation>> {
+                let rows = crate::checkpoint::rows_of(state, key, h::RAW_ROTATION_LEN)?;
+                Ok(rows.iter().map(|r| h::rotation_from_raw(r)).collect())
+            }
+
+            /// The body states written by [`put_states`].
+            pub fn take_states(state: &Bound<'_, pyo3::types::PyDict>) -> PyResult<Vec<BodyState>> {
+                let angular: Vec<AngularVector> = crate::checkpoint::rows_of(state, "angular_velocity", ANGULAR_DIM)?
+                    .iter()
+                    .map(|r| h::angular("angular_velocity", r))
+                    .collect::<Result<_, String>>()
+                    .map_err(PyValueError::new_err)?;
+                let (com, rotation, velocity) = (vectors_of(state, "com")?, rotations_of(state, "rotation")?, vectors_of(state, "velocity")?);
+                let n = com.len();
+                if rotation.len() != n || velocity.len() != n || angular.len() != n {
+                    return Err(PyValueError::new_err(format!(
+                        "checkpoint body states disagree in length: com {n}, rotation {}, velocity {}, angular_velocity {}",
+                        rotation.len(), velocity.len(), angular.len()
+                    )));
+                }
+                Ok((0..n)
+                    .map(|i| BodyState { com: com[i], rotation: rotation[i], velocity: velocity[i], angular_velocity: angular[i] })
+                    .collect())
+            }
+
+            /// Writes a contact solver's state into the checkpoint dict `d`: the soft pairs
+            /// (`soft_*`), the poses the soft list was built at (`built_*`) and the last hard
+            /// impulses (`hard_*`).
+            pub fn put_contacts(d: &Bound<'_, pyo3::types::PyDict>, c: &ContactState) -> PyResult<()> {
+                let py = d.py();
+                let soft = &c.soft;
+                d.set_item("soft_a", PyArray1::from_vec(py, soft.iter().map(|p| p.a).collect()))?;
+                d.set_item("soft_b", PyArray1::from_vec(py, soft.iter().map(|p| p.b).collect()))?;
+                d.set_item("soft_history", to_array2(py, flat(soft.iter().map(|p| &p.history)), DIM)?)?;
+                d.set_item("soft_displacement", to_array2(py, flat(soft.iter().map(|p| &p.displacement)), DIM)?)?;
+                d.set_item("soft_touching", PyArray1::from_vec(py, soft.iter().map(|p| p.touching as u8).collect()))?;
+                let built = &c.built_at;
+                let rotations: Vec<f64> = built.iter().flat_map(|b| h::raw_rotation(&b.1)).collect();
+                d.set_item("built_com", to_array2(py, flat(built.iter().map(|b| &b.0)), DIM)?)?;
+                d.set_item("built_rotation", to_array2(py, rotations, h::RAW_ROTATION_LEN)?)?;
+                let hard = &c.hard;
+                d.set_item("hard_a", PyArray1::from_vec(py, hard.iter().map(|p| p.a).collect()))?;
+                d.set_item("hard_b", PyArray1::from_vec(py, hard.iter().map(|p| p.b).collect()))?;
+                d.set_item("hard_point", to_array2(py, flat(hard.iter().map(|p| &p.contact.point)), DIM)?)?;
+                d.set_item("hard_normal", to_array2(py, flat(hard.iter().map(|p| &p.contact.normal)), DIM)?)?;
+                let scalars = |f: fn(&ImpulsePoint) -> f64| PyArray1::from_vec(py, hard.iter().map(f).collect());
+                d.set_item("hard_distance", scalars(|p| p.contact.distance))?;
+                d.set_item("hard_restitution", scalars(|p| p.restitution))?;
+                d.set_item("hard_friction", scalars(|p| p.friction))?;
+                d.set_item("hard_size", scalars(|p| p.size))?;
+                d.set_item("hard_normal_impulse", scalars(|p| p.normal_impulse))?;
+                d.set_item("hard_tangential_impulse", to_array2(py, flat(hard.iter().map(|p| &p.tangential_impulse)), DIM)?)
+            }
+
+            /// The contact state written by [`put_contacts`].
+            pub fn take_contacts(state: &Bound<'_, pyo3::types::PyDict>) -> PyResult<ContactState> {
+                use crate::checkpoint::array_of;
+                let (soft_a, soft_b) = (array_of::<u32>(state, "soft_a")?, array_of::<u32>(state, "soft_b")?);
+                let (history, displacement) = (vectors_of(state, "soft_history")?, vectors_of(state, "soft_displacement")?);
+                let touching = array_of::<u8>(state, "soft_touching")?;
+                let m = soft_a.len();
+                if [soft_b.len(), history.len(), displacement.len(), touching.len()].iter().any(|&l| l != m) {
+                    return Err(PyValueError::new_err("checkpoint soft_* entries disagree in length"));
+                }
+                let soft = (0..m)
+                    .map(|k| SoftPairState { a: soft_a[k], b: soft_b[k], history: history[k], displacement: displacement[k], touching: touching[k] != 0 })
+                    .collect();
+                let (built_com, built_rotation) = (vectors_of(state, "built_com")?, rotations_of(state, "built_rotation")?);
+                if built_com.len() != built_rotation.len() {
+                    return Err(PyValueError::new_err("checkpoint built_com and built_rotation disagree in length"));
+                }
+                let built_at = built_com.into_iter().zip(built_rotation).collect();
+                let (hard_a, hard_b) = (array_of::<u32>(state, "hard_a")?, array_of::<u32>(state, "hard_b")?);
+                let (point, normal) = (vectors_of(state, "hard_point")?, vectors_of(state, "hard_normal")?);
+                let distance = array_of::<f64>(state, "hard_distance")?;
+                let restitution = array_of::<f64>(state, "hard_restitution")?;
+                let friction = array_of::<f64>(state, "hard_friction")?;
+                let size = array_of::<f64>(state, "hard_size")?;
+                let normal_impulse = array_of::<f64>(state, "hard_normal_impulse")?;
+                let tangential = vectors_of(state, "hard_tangential_impulse")?;
+                let k = hard_a.len();
+                let lengths = [hard_b.len(), point.len(), normal.len(), distance.len(), restitution.len(), friction.len(), size.len(), normal_impulse.len(), tangential.len()];
+                if lengths.iter().any(|&l| l != k) {
+                    return Err(PyValueError::new_err("checkpoint hard_* entries disagree in length"));
+                }
+                let hard = (0..k)
+                    .map(|i| {
+                        let contact = ContactPoint { point: point[i], normal: normal[i], distance: distance[i] };
+                        let mut p = ImpulsePoint::new(hard_a[i], hard_b[i], contact, restitution[i], friction[i], size[i]);
+                        p.normal_impulse = normal_impulse[i];
+                        p.tangential_impulse = tangential[i];
+                        p
+                    })
+                    .collect();
+                Ok(ContactState { soft, built_at, hard })
+            }
+
             #[pyclass(name = $sim_name, module = "floe._core")]
             pub struct $Sim {
                 inner: DemSimulation,
@@ -655,113 +768,28 @@ macro_rules! body_bindings {
                     d.set_item("format", crate::checkpoint::FORMAT)?;
                     d.set_item("kind", "bodies")?;
                     d.set_item("dim", DIM)?;
-                    let raw = |rs: &mut dyn Iterator<Item = &Rotation>| -> Vec<f64> { rs.flat_map(h::raw_rotation).collect() };
-                    let states = &c.states;
-                    d.set_item("com", to_array2(py, flat(states.iter().map(|s| &s.com)), DIM)?)?;
-                    d.set_item("rotation", to_array2(py, raw(&mut states.iter().map(|s| &s.rotation)), h::RAW_ROTATION_LEN)?)?;
-                    d.set_item("velocity", to_array2(py, flat(states.iter().map(|s| &s.velocity)), DIM)?)?;
-                    let w: Vec<f64> = states.iter().flat_map(|s| angular_components(&s.angular_velocity)).collect();
-                    d.set_item("angular_velocity", to_array2(py, w, ANGULAR_DIM)?)?;
+                    put_states(&d, &c.states)?;
                     d.set_item("impulses", to_array2(py, flat(c.impulses.iter()), DIM)?)?;
                     d.set_item("time", c.time)?;
                     d.set_item("steps", c.steps)?;
                     d.set_item("last_dt", c.last_dt)?;
                     d.set_item("peak_overlap", c.peak_overlap)?;
-                    let soft = &c.contacts.soft;
-                    d.set_item("soft_a", PyArray1::from_vec(py, soft.iter().map(|p| p.a).collect()))?;
-                    d.set_item("soft_b", PyArray1::from_vec(py, soft.iter().map(|p| p.b).collect()))?;
-                    d.set_item("soft_history", to_array2(py, flat(soft.iter().map(|p| &p.history)), DIM)?)?;
-                    d.set_item("soft_displacement", to_array2(py, flat(soft.iter().map(|p| &p.displacement)), DIM)?)?;
-                    d.set_item("soft_touching", PyArray1::from_vec(py, soft.iter().map(|p| p.touching as u8).collect()))?;
-                    let built = &c.contacts.built_at;
-                    d.set_item("built_com", to_array2(py, flat(built.iter().map(|b| &b.0)), DIM)?)?;
-                    d.set_item("built_rotation", to_array2(py, raw(&mut built.iter().map(|b| &b.1)), h::RAW_ROTATION_LEN)?)?;
-                    let hard = &c.contacts.hard;
-                    d.set_item("hard_a", PyArray1::from_vec(py, hard.iter().map(|p| p.a).collect()))?;
-                    d.set_item("hard_b", PyArray1::from_vec(py, hard.iter().map(|p| p.b).collect()))?;
-                    d.set_item("hard_point", to_array2(py, flat(hard.iter().map(|p| &p.contact.point)), DIM)?)?;
-                    d.set_item("hard_normal", to_array2(py, flat(hard.iter().map(|p| &p.contact.normal)), DIM)?)?;
-                    let scalars = |f: fn(&ImpulsePoint) -> f64| PyArray1::from_vec(py, hard.iter().map(f).collect());
-                    d.set_item("hard_distance", scalars(|p| p.contact.distance))?;
-                    d.set_item("hard_restitution", scalars(|p| p.restitution))?;
-                    d.set_item("hard_friction", scalars(|p| p.friction))?;
-                    d.set_item("hard_size", scalars(|p| p.size))?;
-                    d.set_item("hard_normal_impulse", scalars(|p| p.normal_impulse))?;
-                    d.set_item("hard_tangential_impulse", to_array2(py, flat(hard.iter().map(|p| &p.tangential_impulse)), DIM)?)?;
+                    put_contacts(&d, &c.contacts)?;
                     Ok(d)
                 }
 
                 /// Continues from a dict made by `checkpoint` of a simulation of the same scene.
                 fn restore(&mut self, state: &Bound<'_, pyo3::types::PyDict>) -> PyResult<()> {
-                    use crate::checkpoint::{array_of, check_header, rows_of, scalar};
+                    use crate::checkpoint::{check_header, rows_of, scalar};
                     check_header(state, "bodies", DIM)?;
-                    let vectors = |key: &str| -> PyResult<Vec<Vector>> {
-                        Ok(rows_of(state, key, DIM)?.iter().map(|r| h::vector(r)).collect())
-                    };
-                    let rotations = |key: &str| -> PyResult<Vec<Rotation>> {
-                        Ok(rows_of(state, key, h::RAW_ROTATION_LEN)?.iter().map(|r| h::rotation_from_raw(r)).collect())
-                    };
-                    let angular: Vec<AngularVector> = rows_of(state, "angular_velocity", ANGULAR_DIM)?
-                        .iter()
-                        .map(|r| h::angular("angular_velocity", r))
-                        .collect::<Result<_, String>>()
-                        .map_err(PyValueError::new_err)?;
-                    let (com, rotation, velocity) = (vectors("com")?, rotations("rotation")?, vectors("velocity")?);
-                    let n = com.len();
-                    if rotation.len() != n || velocity.len() != n || angular.len() != n {
-                        return Err(PyValueError::new_err(format!(
-                            "checkpoint body states disagree in length: com {n}, rotation {}, velocity {}, angular_velocity {}",
-                            rotation.len(), velocity.len(), angular.len()
-                        )));
-                    }
-                    let states = (0..n)
-                        .map(|i| BodyState { com: com[i], rotation: rotation[i], velocity: velocity[i], angular_velocity: angular[i] })
-                        .collect();
-                    let (soft_a, soft_b) = (array_of::<u32>(state, "soft_a")?, array_of::<u32>(state, "soft_b")?);
-                    let (history, displacement) = (vectors("soft_history")?, vectors("soft_displacement")?);
-                    let touching = array_of::<u8>(state, "soft_touching")?;
-                    let m = soft_a.len();
-                    if [soft_b.len(), history.len(), displacement.len(), touching.len()].iter().any(|&l| l != m) {
-                        return Err(PyValueError::new_err("checkpoint soft_* entries disagree in length"));
-                    }
-                    let soft = (0..m)
-                        .map(|k| SoftPairState { a: soft_a[k], b: soft_b[k], history: history[k], displacement: displacement[k], touching: touching[k] != 0 })
-                        .collect();
-                    let (built_com, built_rotation) = (vectors("built_com")?, rotations("built_rotation")?);
-                    if built_com.len() != built_rotation.len() {
-                        return Err(PyValueError::new_err("checkpoint built_com and built_rotation disagree in length"));
-                    }
-                    let built_at = built_com.into_iter().zip(built_rotation).collect();
-                    let (hard_a, hard_b) = (array_of::<u32>(state, "hard_a")?, array_of::<u32>(state, "hard_b")?);
-                    let (point, normal) = (vectors("hard_point")?, vectors("hard_normal")?);
-                    let distance = array_of::<f64>(state, "hard_distance")?;
-                    let restitution = array_of::<f64>(state, "hard_restitution")?;
-                    let friction = array_of::<f64>(state, "hard_friction")?;
-                    let size = array_of::<f64>(state, "hard_size")?;
-                    let normal_impulse = array_of::<f64>(state, "hard_normal_impulse")?;
-                    let tangential = vectors("hard_tangential_impulse")?;
-                    let k = hard_a.len();
-                    let lengths = [hard_b.len(), point.len(), normal.len(), distance.len(), restitution.len(), friction.len(), size.len(), normal_impulse.len(), tangential.len()];
-                    if lengths.iter().any(|&l| l != k) {
-                        return Err(PyValueError::new_err("checkpoint hard_* entries disagree in length"));
-                    }
-                    let hard = (0..k)
-                        .map(|i| {
-                            let contact = ContactPoint { point: point[i], normal: normal[i], distance: distance[i] };
-                            let mut p = ImpulsePoint::new(hard_a[i], hard_b[i], contact, restitution[i], friction[i], size[i]);
-                            p.normal_impulse = normal_impulse[i];
-                            p.tangential_impulse = tangential[i];
-                            p
-                        })
-                        .collect();
                     let c = DemCheckpoint {
-                        states,
+                        states: take_states(state)?,
                         time: scalar(state, "time")?,
                         steps: scalar(state, "steps")?,
                         last_dt: scalar(state, "last_dt")?,
-                        impulses: vectors("impulses")?,
+                        impulses: rows_of(state, "impulses", DIM)?.iter().map(|r| h::vector(r)).collect(),
                         peak_overlap: scalar(state, "peak_overlap")?,
-                        contacts: ContactState { soft, built_at, hard },
+                        contacts: take_contacts(state)?,
                     };
                     self.inner.restore(c).map_err(PyValueError::new_err)
                 }

@@ -438,11 +438,6 @@ macro_rules! dimension_bindings {
                 /// Pressure on every element (3.73) for the current state.
                 /// The full evolving state (see `floe_step::Checkpoint`) as a dict of arrays.
                 fn checkpoint<'py>(&self, py: Python<'py>) -> PyResult<Bound<'py, pyo3::types::PyDict>> {
-                    if self.inner.coupling.as_ref().is_some_and(|c| c.moving) {
-                        return Err(PyValueError::new_err(
-                            "checkpoints do not hold body states yet: a scene with moving bodies cannot be checkpointed",
-                        ));
-                    }
                     let c = self.inner.checkpoint();
                     let d = pyo3::types::PyDict::new(py);
                     d.set_item("format", crate::checkpoint::FORMAT)?;
@@ -466,6 +461,12 @@ macro_rules! dimension_bindings {
                     d.set_item("rebuilds", c.rebuilds)?;
                     d.set_item("rhs_evaluations", c.rhs_evaluations)?;
                     d.set_item("pair_evaluations", c.pair_evaluations)?;
+                    if let Some(b) = &c.bodies {
+                        crate::bodies::$d::put_states(&d, &b.states)?;
+                        crate::bodies::$d::put_contacts(&d, &b.contacts)?;
+                        d.set_item("wall_list_origin", to_array2(py, flat(&b.wall_list_origin), DIM)?)?;
+                        d.set_item("element_list_origin", to_array2(py, flat(&b.element_list_origin), DIM)?)?;
+                    }
                     Ok(d)
                 }
 
@@ -504,6 +505,16 @@ macro_rules! dimension_bindings {
                         rebuilds: scalar(state, "rebuilds")?,
                         rhs_evaluations: scalar(state, "rhs_evaluations")?,
                         pair_evaluations: scalar(state, "pair_evaluations")?,
+                        // A checkpoint of a scene with moving bodies holds their states.
+                        bodies: match state.contains("com")? {
+                            true => Some(floe_step::$d::MovingBodies {
+                                states: crate::bodies::$d::take_states(state)?,
+                                contacts: crate::bodies::$d::take_contacts(state)?,
+                                wall_list_origin: vectors("wall_list_origin")?,
+                                element_list_origin: vectors("element_list_origin")?,
+                            }),
+                            false => None,
+                        },
                     };
                     self.inner.restore(c).map_err(PyValueError::new_err)
                 }

@@ -30,7 +30,7 @@ macro_rules! dimension_modules {
         pub mod scene;
         #[path = "../shared/simulation.rs"]
         pub mod simulation;
-        pub use checkpoint::{Checkpoint, DemCheckpoint};
+        pub use checkpoint::{Checkpoint, DemCheckpoint, MovingBodies};
         pub use dem::DemSimulation;
         pub use scene::SceneBuilder;
         pub use simulation::Simulation;

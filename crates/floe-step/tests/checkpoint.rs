@@ -181,3 +181,135 @@ mod dem {
     dem_checkpoint_tests!(d2, [6, 6], [4, 4]);
     dem_checkpoint_tests!(d3, [4, 4, 4], [3, 3, 3]);
 }
+
+/// The same with moving bodies in the fluid (issue 5): a light ball thrown into the water of
+/// the dam break (its particle–element lists are rebuilt on their own as it flies)
+/// and a heavy ball on a hard floor (a contact wall) under water, whose warm-started impulses
+/// cross the restart.
+macro_rules! body_fluid_checkpoint_tests {
+    ($d:ident, $dx:expr) => {
+        mod $d {
+            use floe_contact::{Material, MaterialTable};
+            use floe_step::$d::body::math::Rotation;
+            use floe_step::$d::body::{BodySet, BodyShape, Motion, RigidBody, Shape};
+            use floe_step::$d::contact::ContactSettings;
+            use floe_step::$d::math::{Vector, DIM};
+            use floe_step::$d::presets::dam_break;
+            use floe_step::$d::Simulation;
+            use std::sync::Arc;
+
+            fn ball(radius: f64, centre: Vector, density: f64) -> RigidBody {
+                let shape = Arc::new(BodyShape::new(Shape::Ball { radius }).unwrap());
+                RigidBody::new(shape, centre, Rotation::identity(), Some(density), None, Motion::Dynamic).unwrap()
+            }
+
+            fn scene(threads: usize) -> Simulation {
+                let mut scene = dam_break($dx, 0.3, 3.0).unwrap();
+                scene.threads = threads;
+                let mut up = Vector::zeros();
+                up[DIM - 1] = 1.0;
+                let mut bodies = BodySet::new(Vector::zeros());
+                let floor = Arc::new(BodyShape::new(Shape::HalfSpace { normal: up }).unwrap());
+                bodies.push(
+                    RigidBody::new(floor, Vector::zeros(), Rotation::identity(), None, None, Motion::Fixed).unwrap(),
+                );
+                let mut at = Vector::from_element(0.15);
+                at[DIM - 1] = 0.4;
+                let mut thrown = ball(0.05, at, 500.0);
+                let mut v = Vector::zeros();
+                v[0] = 2.0;
+                v[DIM - 1] = -2.0;
+                thrown.set_velocity(v, Default::default());
+                bodies.push(thrown);
+                let mut low = Vector::from_element(0.4);
+                low[DIM - 1] = 0.0601;
+                bodies.push(ball(0.06, low, 2000.0));
+                let mut materials = MaterialTable::default();
+                materials.add(Material::default()).unwrap();
+                scene.set_bodies(bodies, materials, ContactSettings::default());
+                scene.build().unwrap()
+            }
+
+            fn same(a: &Simulation, b: &Simulation) -> bool {
+                let (p, q) = (&a.particles, &b.particles);
+                let (ca, cb) = (a.coupling.as_ref().unwrap(), b.coupling.as_ref().unwrap());
+                p.position == q.position
+                    && p.momentum == q.momentum
+                    && p.volume == q.volume
+                    && a.elements.position == b.elements.position
+                    && ca.bodies.bodies.iter().zip(&cb.bodies.bodies).all(|(x, y)| x.state == y.state)
+                    && a.time == b.time
+            }
+
+            #[test]
+            fn restored_run_with_moving_bodies_continues_bit_for_bit() {
+                let mut straight = scene(2);
+                let mut first = scene(2);
+                // Save right after a rebuild of the particle–element lists of their own (the
+                // case that needs their own reference), at least 100 steps in.
+                let own_rebuild =
+                    |c: &floe_step::$d::Checkpoint| c.bodies.as_ref().unwrap().wall_list_origin != c.list_origin;
+                let mut steps = 0;
+                while steps < 100 || !own_rebuild(&first.checkpoint()) {
+                    straight.step(f64::INFINITY).unwrap();
+                    first.step(f64::INFINITY).unwrap();
+                    steps += 1;
+                    assert!(steps < 600, "no particle–element rebuild of their own in 600 steps");
+                }
+                let saved = first.checkpoint();
+                assert!(
+                    !saved.bodies.as_ref().unwrap().contacts.hard.is_empty(),
+                    "the heavy ball never touched the floor"
+                );
+                for _ in 0..150 {
+                    straight.step(f64::INFINITY).unwrap();
+                }
+                for threads in [2, 1] {
+                    let mut resumed = scene(threads);
+                    resumed.restore(saved.clone()).unwrap();
+                    for _ in 0..150 {
+                        resumed.step(f64::INFINITY).unwrap();
+                    }
+                    assert!(same(&straight, &resumed), "{threads} threads: the resumed run differs");
+                }
+            }
+
+            #[test]
+            fn bad_body_checkpoints_are_refused_and_change_nothing() {
+                let mut sim = scene(1);
+                for _ in 0..5 {
+                    sim.step(f64::INFINITY).unwrap();
+                }
+                let good = sim.checkpoint();
+                let before = sim.checkpoint();
+                let mut short = good.clone();
+                short.bodies.as_mut().unwrap().states.pop();
+                assert!(sim.restore(short).unwrap_err().contains("body states"));
+                let mut nan = good.clone();
+                nan.bodies.as_mut().unwrap().states[1].velocity[0] = f64::NAN;
+                assert!(sim.restore(nan).unwrap_err().contains("body 1"));
+                let mut hard = good.clone();
+                if let Some(p) = hard.bodies.as_mut().unwrap().contacts.hard.first_mut() {
+                    p.b = 7;
+                }
+                let mut lists = good.clone();
+                lists.bodies.as_mut().unwrap().element_list_origin.pop();
+                assert!(sim.restore(lists).unwrap_err().contains("element_list_origin"));
+                let mut none = good.clone();
+                none.bodies = None;
+                assert!(sim.restore(none).unwrap_err().contains("no body states"));
+                let after = sim.checkpoint();
+                let states = |c: &floe_step::$d::Checkpoint| c.bodies.as_ref().unwrap().states.clone();
+                assert!(after.particles.position == before.particles.position && states(&after) == states(&before));
+                if !good.bodies.as_ref().unwrap().contacts.hard.is_empty() {
+                    assert!(sim.restore(hard).unwrap_err().contains("hard point 0"));
+                }
+            }
+        }
+    };
+}
+
+mod bodies_in_fluid {
+    body_fluid_checkpoint_tests!(d2, 0.02);
+    body_fluid_checkpoint_tests!(d3, 0.05);
+}

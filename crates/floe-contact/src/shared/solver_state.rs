@@ -61,6 +61,25 @@ impl ContactSolver {
     /// Continues from `state` for `bodies` (the bodies of the same scene, in their restored
     /// states). On error (the message names the bad entry) nothing is changed.
     pub fn restore_state(&mut self, state: ContactState, bodies: &[RigidBody]) -> Result<(), String> {
+        self.check_state(&state, bodies)?;
+        self.soft_pairs = state
+            .soft
+            .iter()
+            .map(|s| {
+                let fresh = self.new_soft_pair(bodies, s.a, s.b);
+                super::soft::SoftPair { history: s.history, displacement: s.displacement, touching: s.touching, ..fresh }
+            })
+            .collect();
+        self.incidence.build(&self.soft_pairs, bodies.len());
+        self.built_at = state.built_at;
+        self.hard_points = state.hard;
+        Ok(())
+    }
+
+    /// Whether [`ContactSolver::restore_state`] would accept `state` for the bodies of this
+    /// scene (it depends on their shapes and materials, not on their states); the error names
+    /// the bad entry.
+    pub fn check_state(&self, state: &ContactState, bodies: &[RigidBody]) -> Result<(), String> {
         let n = bodies.len() as u32;
         for (k, p) in state.soft.iter().enumerate() {
             if !(p.a < p.b && p.b < n) {
@@ -88,17 +107,6 @@ impl ContactSolver {
                 return Err(format!("hard point {k} is not finite"));
             }
         }
-        self.soft_pairs = state
-            .soft
-            .iter()
-            .map(|s| {
-                let fresh = self.new_soft_pair(bodies, s.a, s.b);
-                super::soft::SoftPair { history: s.history, displacement: s.displacement, touching: s.touching, ..fresh }
-            })
-            .collect();
-        self.incidence.build(&self.soft_pairs, bodies.len());
-        self.built_at = state.built_at;
-        self.hard_points = state.hard;
         Ok(())
     }
 }

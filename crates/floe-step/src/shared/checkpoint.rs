@@ -5,7 +5,9 @@
 //! Besides the particles, the clock and the moving parts of the walls, a checkpoint keeps the
 //! positions the neighbour lists were built at: lists rebuilt from them are the lists the run
 //! had (the particle order too, since the particles are stored in their current order), and the
-//! rebuild counter keeps the reordering on the same steps.
+//! rebuild counter keeps the reordering on the same steps. With moving bodies it also keeps the
+//! bodies' states, their contacts' state and where the particle–element lists were last built
+//! (they are rebuilt on their own when a body moves).
 
 use super::body::BodyState;
 use super::contact::ContactState;
@@ -40,6 +42,35 @@ pub struct Checkpoint {
     pub rhs_evaluations: u64,
     /// Pair evaluations so far.
     pub pair_evaluations: u64,
+    /// The moving bodies' part (None in a scene without moving bodies).
+    pub bodies: Option<MovingBodies>,
+}
+
+/// The evolving state of the bodies of a fluid scene in which some body moves.
+#[derive(Clone, Debug, Default)]
+pub struct MovingBodies {
+    /// State of every body (fixed ones included), in scene order.
+    pub states: Vec<BodyState>,
+    /// Soft pairs, soft-list poses and the last hard impulses.
+    pub contacts: ContactState,
+    /// Particle positions the particle–element lists were last built at (empty: at
+    /// `list_origin`).
+    pub wall_list_origin: Vec<Vector>,
+    /// Body element positions the particle–element lists were last built at.
+    pub element_list_origin: Vec<Vector>,
+}
+
+/// The first body state in `states` that is not finite, as an error naming it.
+fn check_body_states(states: &[BodyState]) -> Result<(), String> {
+    match states.iter().position(|s| {
+        !(s.com.is_finite_all()
+            && s.velocity.is_finite_all()
+            && s.angular_velocity.is_finite_all()
+            && super::body::math::rotation_log(&s.rotation).is_finite_all())
+    }) {
+        Some(i) => Err(format!("checkpoint state of body {i} is not finite")),
+        None => Ok(()),
+    }
 }
 
 impl Simulation {
@@ -57,6 +88,15 @@ impl Simulation {
             rebuilds: self.rebuilds,
             rhs_evaluations: self.rhs_evaluations,
             pair_evaluations: self.pair_evaluations,
+            bodies: self.coupling.as_ref().filter(|c| c.moving).map(|c| {
+                let (wall_list_origin, element_list_origin) = self.wall_list_origins();
+                MovingBodies {
+                    states: c.bodies.bodies.iter().map(|b| b.state).collect(),
+                    contacts: c.contacts.state(),
+                    wall_list_origin: wall_list_origin.to_vec(),
+                    element_list_origin: element_list_origin.to_vec(),
+                }
+            }),
         }
     }
 
@@ -101,6 +141,11 @@ impl Simulation {
         if let Some(a) = (0..n).find(|&a| !(valid(p.volume[a]) && valid(p.mass[a]))) {
             return Err(format!("checkpoint particle {a} has weight {} and mass {}", p.volume[a], p.mass[a]));
         }
+        if let Some(b) = &c.bodies {
+            self.check_moving_bodies(b, n)?;
+        } else if self.coupling.as_ref().is_some_and(|c| c.moving) {
+            return Err("checkpoint holds no body states, and bodies move in this scene".into());
+        }
         self.particles = c.particles;
         self.elements.position = c.element_position;
         self.elements.normal = c.element_normal;
@@ -116,7 +161,40 @@ impl Simulation {
         } else {
             self.build_lists_at(c.list_origin);
         }
+        if let Some(b) = c.bodies {
+            let coupling = self.coupling.as_mut().expect("checked: bodies move");
+            for (body, s) in coupling.bodies.bodies.iter_mut().zip(&b.states) {
+                body.state = *s;
+            }
+            coupling.contacts.restore_state(b.contacts, &coupling.bodies.bodies).expect("checked");
+            if !b.wall_list_origin.is_empty() && !self.list_origin().is_empty() {
+                self.build_wall_lists_at(b.wall_list_origin, &b.element_list_origin);
+            }
+        }
         Ok(())
+    }
+
+    /// Checks the moving bodies' part of a checkpoint for `n` particles against this scene.
+    fn check_moving_bodies(&self, b: &MovingBodies, n: usize) -> Result<(), String> {
+        let Some(coupling) = self.coupling.as_ref().filter(|c| c.moving) else {
+            return Err("checkpoint holds body states, and no body moves in this scene".into());
+        };
+        let count = coupling.bodies.len();
+        if b.states.len() != count {
+            return Err(format!("checkpoint has {} body states for {count} bodies", b.states.len()));
+        }
+        check_body_states(&b.states)?;
+        if !b.wall_list_origin.is_empty() && b.wall_list_origin.len() != n {
+            return Err(format!("checkpoint wall_list_origin has {} entries for {n} particles", b.wall_list_origin.len()));
+        }
+        let m = coupling.element_count();
+        if !b.wall_list_origin.is_empty() && b.element_list_origin.len() != m {
+            return Err(format!("checkpoint element_list_origin has {} entries, the bodies have {m} elements", b.element_list_origin.len()));
+        }
+        if !(b.wall_list_origin.iter().chain(&b.element_list_origin).all(|x| x.is_finite_all())) {
+            return Err("checkpoint list origins are not finite".into());
+        }
+        coupling.contacts.check_state(&b.contacts, &coupling.bodies.bodies)
     }
 }
 
@@ -161,14 +239,7 @@ impl DemSimulation {
         if c.states.len() != n || c.impulses.len() != n {
             return Err(format!("checkpoint has {} body states and {} impulses for {n} bodies", c.states.len(), c.impulses.len()));
         }
-        if let Some(i) = c.states.iter().position(|s| {
-            !(s.com.is_finite_all()
-                && s.velocity.is_finite_all()
-                && s.angular_velocity.is_finite_all()
-                && super::body::math::rotation_log(&s.rotation).is_finite_all())
-        }) {
-            return Err(format!("checkpoint state of body {i} is not finite"));
-        }
+        check_body_states(&c.states)?;
         if !(c.time.is_finite() && c.last_dt.is_finite() && c.peak_overlap.is_finite()) {
             return Err(format!("checkpoint time {}, last_dt {} or peak_overlap {} is not finite", c.time, c.last_dt, c.peak_overlap));
         }

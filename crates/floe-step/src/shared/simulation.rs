@@ -251,6 +251,28 @@ impl Simulation {
         self.particles.position = x;
     }
 
+    /// Builds the particle–element lists as they were built for particles at `x` with the body
+    /// elements at `element_origin` (a checkpoint's references): the body elements are put
+    /// there for the build and back afterwards.
+    pub(crate) fn build_wall_lists_at(&mut self, x: Vec<Vector>, element_origin: &[Vector]) {
+        let Some(range) = self.coupling.as_ref().map(|c| c.elements()) else { return };
+        let now = self.elements.position[range.clone()].to_vec();
+        self.elements.position[range.clone()].copy_from_slice(element_origin);
+        let grid = self.grid(&x);
+        self.build_wall_lists(&x, &grid);
+        self.elements.position[range].copy_from_slice(&now);
+    }
+
+    /// The positions of the particles and of the body elements the particle–element lists
+    /// were last built at (moving bodies only; else both empty).
+    pub(crate) fn wall_list_origins(&self) -> (&[Vector], &[Vector]) {
+        if self.bodies_move() {
+            (&self.wall_origin, &self.element_origin)
+        } else {
+            (&[], &[])
+        }
+    }
+
     /// Drops the neighbour lists' reference, so that the next step builds them anew.
     pub(crate) fn forget_lists(&mut self) {
         self.list_origin.clear();
