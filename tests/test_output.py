@@ -125,6 +125,47 @@ def test_body_series_reads_back(tmp_path, dim):
     np.testing.assert_allclose(centres[-1].point_data["contact_force"][:, -1], sim.contact_forces[:, -1])
 
 
+def floating_tank(dim):
+    """The small tank with a light ball floating in it and a hard floor (a contact wall)."""
+    dx = 0.01 if dim == 2 else 0.015
+    scene = floe.Scene(dim, dx, threads=2)
+    scene.add_box_walls([0.0] * dim, [0.3] * (dim - 1) + [0.2])
+    scene.fill_box([0.0] * dim, [0.3] * (dim - 1) + [0.08])
+    scene.add_half_space([0.0] * dim, [0.0] * (dim - 1) + [1.0])
+    scene.add_ball(0.03, [0.15] * (dim - 1) + [0.09], density=500.0)
+    return scene.build()
+
+
+@pytest.mark.parametrize("dim", [2, 3])
+def test_a_fluid_scene_writes_its_bodies(tmp_path, dim):
+    """The bodies of a fluid scene are written with it: their surfaces (the contact wall drawn as
+    a square of half-size half_space_extent) and their centres with the hydraulic loads of the
+    last step next to the contact loads."""
+    sim = floating_tank(dim)
+    series = output.write_vtk_series(sim, tmp_path, until=0.01, interval=0.005, half_space_extent=0.3)
+    for _, files in series.frames:
+        assert set(files) == {"fluid", "walls", "bodies", "body_centres"}
+    _, surfaces = read_frames(series.pvd_path("bodies"))
+    meshes = [sim.surface_mesh(i, 24, 0.3) for i in range(sim.n_bodies)]
+    assert surfaces[-1].n_cells == sum(len(f) for _, f in meshes)
+    assert set(np.unique(surfaces[-1].cell_data["body"])) == {0, 1}
+    ball = surfaces[-1].extract_cells(np.flatnonzero(surfaces[-1].cell_data["body"] == 1))
+    centre = sim.bodies["com"][1] if dim == 3 else np.insert(sim.bodies["com"][1], 1, 0.0)
+    np.testing.assert_allclose(np.linalg.norm(ball.points - centre, axis=1), 0.03, rtol=1e-9)
+    _, centres = read_frames(series.pvd_path("body_centres"))
+    data = centres[-1].point_data
+    assert CENTRE_FIELDS | {"hydraulic_force", "hydraulic_torque"} <= set(data.keys())
+    force, torque = sim.body_step_loads()
+    np.testing.assert_array_equal(data["hydraulic_force"][:, -1], force[:, -1])
+    assert data["hydraulic_force"][1, -1] > 0.0  # the water holds the ball up
+    np.testing.assert_array_equal(data["hydraulic_torque"], torque)
+    np.testing.assert_array_equal(data["mass"], sim.bodies["mass"])
+    with pytest.raises(ValueError, match="body"):
+        sim.surface_mesh(2)
+    with pytest.raises(ValueError, match="resolution"):
+        sim.surface_mesh(1, resolution=2)
+
+
 def test_series_as_run_callback_and_interrupted_index(tmp_path):
     sim = body_scene(2)
     series = output.VtkSeries(tmp_path / "new" / "folder")

@@ -99,6 +99,20 @@ def test_bodies_alone_and_with_fluid(tmp_path, fluid2d, fluid3d, dim):
     assert np.abs(with_fluid.astype(int) - without).sum() > 0
 
 
+def test_a_fluid_scene_draws_its_own_bodies():
+    """A box floating in the dam break's water is drawn with it (show_bodies=False leaves it
+    out), without passing it as bodies=."""
+    scene = floe.Scene(2, 0.02, threads=2)
+    scene.add_box_walls([0.0, 0.0], [0.6, 0.3])
+    scene.fill_box([0.0, 0.0], [0.6, 0.15])
+    scene.add_box([0.06, 0.04], [0.3, 0.15], density=500.0)
+    sim = scene.build()
+    drawn = plot.state(sim, window_size=SIZE)
+    without = plot.state(sim, window_size=SIZE, show_bodies=False)
+    assert_picture(drawn)
+    assert np.abs(drawn.astype(int) - without).sum() > 0
+
+
 def test_bad_arguments(fluid2d, tmp_path):
     with pytest.raises(ValueError, match="field"):
         plot.state(fluid2d, "vorticity")

@@ -138,3 +138,10 @@ def periodic_axes(value, dim: int) -> list:
             raise ValueError(f"periodic range of axis {names[axis]} must have hi > lo, got {span!r}")
         out[axis] = (lo, hi)
     return out
+
+
+def mesh_arguments(resolution, half_space_extent) -> tuple[int, float]:
+    """The checked ``(resolution, half_space_extent)`` of a ``surface_mesh`` call."""
+    if count("resolution", resolution) < 3:
+        raise ValueError(f"resolution must be at least 3, got {resolution!r}")
+    return int(resolution), positive("half_space_extent", half_space_extent)

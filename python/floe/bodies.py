@@ -49,7 +49,7 @@ import numbers
 import numpy as np
 
 from floe import _core
-from floe._checks import choice, count, point, positive, real, rows
+from floe._checks import choice, count, mesh_arguments, point, positive, real, rows
 from floe.checkpoint import CheckpointMixin
 from floe.scenefile import SceneFileMixin, recorded
 from floe.simulation import run_with_outputs
@@ -687,10 +687,7 @@ class BodySimulation(CheckpointMixin):
         segments of the closed outline in 2D), with ``resolution`` segments around curved parts
         (parry's tessellations). A half-space is drawn as a square (a segment in 2D) of half-size
         ``half_space_extent`` [m] around its origin."""
-        if count("resolution", resolution) < 3:
-            raise ValueError(f"resolution must be at least 3, got {resolution!r}")
-        extent = positive("half_space_extent", half_space_extent)
-        return self._core.surface_mesh(self._index(i), int(resolution), extent)
+        return self._core.surface_mesh(self._index(i), *mesh_arguments(resolution, half_space_extent))
 
     def _index(self, i) -> int:
         n = self.n_bodies

@@ -9,17 +9,21 @@ shows it as one multiblock data set per time):
   ``density``, ``mass``, ``weight`` and ``id``;
 * ``walls``: the fluid's wall boundary elements as points with ``normal``, ``pressure``,
   ``size`` (length in 2D, area in 3D) and ``wall`` (the wall index);
-* ``bodies``: the surfaces of all bodies of a :class:`floe.BodySimulation` in their current
-  pose (triangles in 3D, outline segments in 2D) with cell data ``body`` (the body index) and
-  point data ``velocity`` (the rigid-body velocity v + ω × r at each vertex);
+* ``bodies``: the surfaces of all bodies (of a :class:`floe.BodySimulation`, or of a fluid
+  scene that has bodies) in their current pose (triangles in 3D, outline segments in 2D) with
+  cell data ``body`` (the body index) and point data ``velocity`` (the rigid-body velocity
+  v + ω × r at each vertex);
 * ``body_centres``: the bodies' centres of mass as points with ``velocity``,
-  ``angular_velocity``, ``contact_force``, ``contact_torque``, ``mass`` and ``body``.
+  ``angular_velocity``, ``contact_force``, ``contact_torque``, ``mass`` and ``body``, and in a
+  fluid scene also ``hydraulic_force`` and ``hydraulic_torque`` (the fluid's load averaged
+  over the last step, :meth:`floe.Simulation.body_step_loads`).
 
 2D data live in the x–z plane: a point (x, z) is written as (x, 0, z) and vectors likewise;
 angular velocities and torques of 2D bodies stay one number (about the −y axis, turning x
 towards z). Which kinds a frame has follows from what the simulation offers: a fluid
-:class:`floe.Simulation` gives ``fluid`` (and ``walls`` when it has wall elements), a body
-simulation ``bodies`` and ``body_centres``.
+:class:`floe.Simulation` gives ``fluid`` (and ``walls`` when it has wall elements, and
+``bodies`` and ``body_centres`` when it has bodies), a body simulation ``bodies`` and
+``body_centres``.
 
 :class:`Recorder` collects small per-output states (wall loads, probe pressures, body poses and
 forces) for :mod:`floe.plot`'s time-series plots; :func:`series` turns them into curves.
@@ -65,7 +69,25 @@ def _is_fluid(sim) -> bool:
 
 
 def _is_bodies(sim) -> bool:
-    return hasattr(sim, "surface_mesh") and hasattr(sim, "n_bodies")
+    return hasattr(sim, "surface_mesh") and hasattr(sim, "n_bodies") and not _is_fluid(sim)
+
+
+def _has_bodies(sim) -> bool:
+    return _is_bodies(sim) or (_is_fluid(sim) and getattr(sim, "n_bodies", 0) > 0)
+
+
+def _body_view(sim) -> dict[str, np.ndarray]:
+    """Centre of mass, velocity, angular velocity, mass and contact loads of every body of
+    either simulation kind (and the hydraulic loads in a fluid scene), by point-data name."""
+    if _is_fluid(sim):
+        state = sim.bodies
+        contact_force, contact_torque = sim.body_contact_loads()
+        hydraulic_force, hydraulic_torque = sim.body_step_loads()
+        return dict(com=state["com"], velocity=state["velocity"], angular_velocity=state["angular_velocity"],
+                    mass=state["mass"], contact_force=contact_force, contact_torque=contact_torque,
+                    hydraulic_force=hydraulic_force, hydraulic_torque=hydraulic_torque)
+    return dict(com=sim.positions, velocity=sim.velocities, angular_velocity=sim.angular_velocities,
+                mass=sim.masses, contact_force=sim.contact_forces, contact_torque=sim.contact_torques)
 
 
 def _check_simulation(sim) -> None:
@@ -117,13 +139,14 @@ def _point_velocities(centre, velocity, angular_velocity, vertices: np.ndarray) 
 
 
 def bodies_polydata(sim, resolution: int = 24, half_space_extent: float = 1.0):
-    """All body surfaces of a body simulation in their current pose as one pyvista PolyData
-    (triangles in 3D, segments in 2D, embedded at y = 0) with cell data ``body`` and point data
-    ``velocity`` (rigid-body velocity at each vertex). ``resolution`` and ``half_space_extent``
-    are passed to :meth:`floe.BodySimulation.surface_mesh`."""
+    """All body surfaces of a body simulation (or of a fluid simulation's bodies) in their
+    current pose as one pyvista PolyData (triangles in 3D, segments in 2D, embedded at y = 0)
+    with cell data ``body`` and point data ``velocity`` (rigid-body velocity at each vertex).
+    ``resolution`` and ``half_space_extent`` are passed to ``sim.surface_mesh``."""
     import pyvista as pv
 
-    centres, velocities, angular = sim.positions, sim.velocities, sim.angular_velocities
+    view = _body_view(sim)
+    centres, velocities, angular = view["com"], view["velocity"], view["angular_velocity"]
     points, cells, body, velocity = [], [], [], []
     offset = 0
     for i in range(sim.n_bodies):
@@ -144,17 +167,20 @@ def bodies_polydata(sim, resolution: int = 24, half_space_extent: float = 1.0):
 
 
 def body_centres_polydata(sim):
-    """The centres of mass of a body simulation's bodies as points with point data
-    ``velocity``, ``angular_velocity``, ``contact_force``, ``contact_torque``, ``mass`` and
-    ``body`` (angular quantities one number per body in 2D)."""
+    """The centres of mass of the bodies as points with point data ``velocity``,
+    ``angular_velocity``, ``contact_force``, ``contact_torque``, ``mass`` and ``body``, and for
+    a fluid simulation ``hydraulic_force`` and ``hydraulic_torque`` (angular quantities one
+    number per body in 2D)."""
     import pyvista as pv
 
-    centres = pv.PolyData(embed(sim.positions, sim.dim))
-    centres.point_data["velocity"] = embed(sim.velocities, sim.dim)
-    centres.point_data["contact_force"] = embed(sim.contact_forces, sim.dim)
-    centres.point_data["angular_velocity"] = np.asarray(sim.angular_velocities, dtype=float)
-    centres.point_data["contact_torque"] = np.asarray(sim.contact_torques, dtype=float)
-    centres.point_data["mass"] = np.asarray(sim.masses, dtype=float)
+    view = _body_view(sim)
+    centres = pv.PolyData(embed(view["com"], sim.dim))
+    for name in ("velocity", "contact_force", "hydraulic_force"):
+        if name in view:
+            centres.point_data[name] = embed(view[name], sim.dim)
+    for name in ("angular_velocity", "contact_torque", "hydraulic_torque", "mass"):
+        if name in view:
+            centres.point_data[name] = np.asarray(view[name], dtype=float)
     centres.point_data["body"] = np.arange(sim.n_bodies, dtype=np.int64)
     return centres
 
@@ -169,7 +195,7 @@ def frame_meshes(sim, resolution: int = 24, half_space_extent: float = 1.0, wall
         walls = walls_polydata(sim) if walls else None
         if walls is not None:
             meshes["walls"] = walls
-    if _is_bodies(sim):
+    if _has_bodies(sim):
         meshes["bodies"] = bodies_polydata(sim, resolution, half_space_extent)
         meshes["body_centres"] = body_centres_polydata(sim)
     return meshes

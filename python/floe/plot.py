@@ -84,7 +84,7 @@ def field_values(sim, field) -> np.ndarray:
 def _split(sim, bodies):
     """(fluid simulation or None, body simulation or None) from ``state``'s arguments."""
     fluid = sim if sim is not None and output._is_fluid(sim) else None
-    if fluid is not None and bodies is None and output._is_bodies(sim):
+    if fluid is not None and bodies is None and output._has_bodies(sim):
         bodies = sim  # a simulation of fluid and bodies draws both
     elif sim is not None and fluid is None:
         if not output._is_bodies(sim):
@@ -92,7 +92,7 @@ def _split(sim, bodies):
         if bodies is not None:
             raise ValueError("give bodies either as sim or as bodies=, not both")
         bodies = sim
-    if bodies is not None and not output._is_bodies(bodies):
+    if bodies is not None and bodies is not sim and not output._is_bodies(bodies):
         raise ValueError(f"bodies must be a floe.BodySimulation, got {bodies!r}")
     if fluid is None and bodies is None:
         raise ValueError("nothing to draw: give a simulation (sim) and/or bodies")
@@ -383,9 +383,11 @@ def state(sim=None, field="pressure", path=None, *, bodies=None, window_size=(80
     """Renders a state off-screen; returns the picture as an (h, w, 3) uint8 array and writes
     it to ``path`` (PNG, JPEG, BMP or TIFF by suffix) when given.
 
-    sim : a :class:`floe.Simulation` (particles and walls) or a :class:`floe.BodySimulation`.
+    sim : a :class:`floe.Simulation` (particles, walls and the bodies in the water) or a
+        :class:`floe.BodySimulation`.
     field : what colours the particles: one of :data:`FIELDS` or an array, one value each.
-    bodies : a :class:`floe.BodySimulation` whose bodies are drawn with the fluid.
+    bodies : a :class:`floe.BodySimulation` whose bodies are drawn with the fluid (when ``sim``
+        has none of its own).
     window_size : (width, height) in pixels.
     camera : ``"xz"`` (default in 2D: x to the right, z up, seen from −y, parallel projection),
         ``"iso"`` (default in 3D), ``"xy"``, ``"yz"``, or a pyvista camera position

@@ -7,7 +7,7 @@ import time
 
 import numpy as np
 
-from floe._checks import count, point, positive, real
+from floe._checks import count, mesh_arguments, point, positive, real
 from floe.checkpoint import CheckpointMixin
 
 
@@ -198,6 +198,13 @@ class Simulation(CheckpointMixin):
             raise ValueError(f"body = {body!r} is not a body index (the scene has {len(ranges)} bodies)")
         start, end = ranges[int(body)]
         return slice(start, end)
+
+    def surface_mesh(self, body: int, resolution: int = 24, half_space_extent: float = 1.0):
+        """Surface of body ``body`` in its current pose (for pictures and the VTK output), as
+        :meth:`floe.BodySimulation.surface_mesh`: world-frame ``vertices`` (n, dim) [m] and
+        ``faces`` (m, dim) vertex indices."""
+        self.body_elements(body)  # checks the index
+        return self._core.surface_mesh(int(body), *mesh_arguments(resolution, half_space_extent))
 
     def total_mass(self) -> float:
         """Σ m."""

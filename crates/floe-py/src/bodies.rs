@@ -471,6 +471,25 @@ macro_rules! body_bindings {
             }
 
             /// Rigid bodies and contacts without fluid (use `floe.BodySimulation`).
+            /// Surface mesh of `bodies[index]` in its current pose: world-frame vertices (n, dim)
+            /// and faces (m, dim) of vertex indices (see `BodySimulation.surface_mesh`).
+            pub fn surface_mesh<'py>(
+                py: Python<'py>,
+                bodies: &[RigidBody],
+                index: usize,
+                resolution: u32,
+                half_space_extent: f64,
+            ) -> PyResult<(Bound<'py, PyArray2<f64>>, Bound<'py, PyArray2<i64>>)> {
+                let body = bodies
+                    .get(index)
+                    .ok_or_else(|| PyValueError::new_err(format!("index must lie in [0, {}), got {index}", bodies.len())))?;
+                let (vertices, faces) = body.shape.surface_mesh(resolution, half_space_extent);
+                let (origin, rotation) = (body.origin(), body.state.rotation);
+                let world: Vec<Vector> = vertices.iter().map(|v| origin + rotation * v).collect();
+                let faces: Vec<i64> = faces.iter().flat_map(|f| f.iter().map(|&i| i as i64)).collect();
+                Ok((to_array2(py, flat(world.iter()), DIM)?, to_array2(py, faces, DIM)?))
+            }
+
             /// Writes the bodies' `states` into the checkpoint dict `d`: `com`, `rotation` (as
             /// stored, for an exact round trip), `velocity`, `angular_velocity`.
             pub fn put_states(d: &Bound<'_, pyo3::types::PyDict>, states: &[BodyState]) -> PyResult<()> {
@@ -805,17 +824,7 @@ macro_rules! body_bindings {
                     resolution: u32,
                     half_space_extent: f64,
                 ) -> PyResult<(Bound<'py, PyArray2<f64>>, Bound<'py, PyArray2<i64>>)> {
-                    let body = self.inner.bodies.bodies.get(index).ok_or_else(|| {
-                        PyValueError::new_err(format!(
-                            "index must lie in [0, {}), got {index}",
-                            self.inner.bodies.bodies.len()
-                        ))
-                    })?;
-                    let (vertices, faces) = body.shape.surface_mesh(resolution, half_space_extent);
-                    let (origin, rotation) = (body.origin(), body.state.rotation);
-                    let world: Vec<Vector> = vertices.iter().map(|v| origin + rotation * v).collect();
-                    let faces: Vec<i64> = faces.iter().flat_map(|f| f.iter().map(|&i| i as i64)).collect();
-                    Ok((to_array2(py, flat(world.iter()), DIM)?, to_array2(py, faces, DIM)?))
+                    surface_mesh(py, &self.inner.bodies.bodies, index, resolution, half_space_extent)
                 }
 
                 fn step(&mut self, py: Python<'_>, n: u64) -> PyResult<()> {

@@ -567,6 +567,18 @@ macro_rules! dimension_bindings {
                     let loads = self.inner.coupling.as_ref().map_or(&[][..], |c| c.contacts.contact_loads());
                     crate::bodies::$d::load_arrays(py, loads)
                 }
+                /// Surface mesh of body `index` in its current pose (see
+                /// `BodySimulation.surface_mesh`).
+                fn surface_mesh<'py>(
+                    &self,
+                    py: Python<'py>,
+                    index: usize,
+                    resolution: u32,
+                    half_space_extent: f64,
+                ) -> PyResult<(Bound<'py, PyArray2<f64>>, Bound<'py, PyArray2<i64>>)> {
+                    let bodies = self.inner.coupling.as_ref().map_or(&[][..], |c| &c.bodies.bodies[..]);
+                    crate::bodies::$d::surface_mesh(py, bodies, index, resolution, half_space_extent)
+                }
                 /// `(first, end)` of every body's elements among the scene's elements.
                 fn body_element_ranges(&self) -> Vec<(usize, usize)> {
                     self.inner.coupling.as_ref().map_or(Vec::new(), |c| c.element_ranges.iter().map(|r| (r.start, r.end)).collect())
