@@ -232,6 +232,26 @@ def test_recorded_fluid_histories_and_probes():
     assert np.isnan(output.probe_pressures(sim, [[0.29, 0.19]]))[0]  # in the air
 
 
+@pytest.mark.parametrize("dim", [2, 3])
+def test_recorded_histories_of_bodies_in_water(dim):
+    """A fluid scene with bodies records the body quantities (one row per body, the contact
+    wall included) and the hydraulic load of the last step; the ball, dropped from 1 cm above
+    its rest level, is held up by the water."""
+    sim = floating_tank(dim)
+    rec = output.Recorder()
+    sim.run(0.02, output_interval=0.01, callback=rec)
+    t, z = rec.series("position", index=1)
+    assert len(t) == 2 and z["body 1 z"][-1] == sim.bodies["com"][1][-1]
+    _, lift = rec.series("hydraulic_force", index=1)
+    force, torque = sim.body_step_loads()
+    assert lift["body 1 z"][-1] == force[1][-1] > 0.0
+    _, turn = rec.series("hydraulic_torque", index=1)
+    assert len(turn) == (1 if dim == 2 else 3)
+    _, angles = rec.series("angle")
+    assert len(angles) == 2 * (1 if dim == 2 else 3)
+    assert output.series(rec.states, "contact_force")[1]["body 0 z"].shape == (2,)
+
+
 def test_writing_leaves_the_run_alone(tmp_path):
     """Reading the state (pressures on the walls included) for output changes nothing: a run with
     VTK frames ends bit for bit where a run that only stops at the same times ends."""

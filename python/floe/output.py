@@ -438,9 +438,11 @@ def write_vtk_series(sim, folder, until: float, interval: float, *, name: str = 
 
 # ------------------------------------------------------------------------ histories
 
-#: Quantities :func:`series` knows, by the kind of simulation that records them.
+#: Quantities :func:`series` knows, by the kind of simulation that records them (a fluid scene
+#: with bodies records the body quantities too, and the hydraulic ones).
 FLUID_QUANTITIES = ("wall_force", "wall_moment", "probe_pressure")
 BODY_QUANTITIES = ("position", "angle", "velocity", "angular_velocity", "contact_force")
+HYDRAULIC_QUANTITIES = ("hydraulic_force", "hydraulic_torque")
 
 
 def probe_pressures(sim, points, radius: float | None = None) -> np.ndarray:
@@ -462,7 +464,7 @@ def probe_pressures(sim, points, radius: float | None = None) -> np.ndarray:
 
 def _angles(sim) -> np.ndarray:
     """Body orientations as angles: (n, 1) in 2D, (n, 3) rotation vectors in 3D [rad]."""
-    rot = np.asarray(sim.rotations, dtype=float)
+    rot = np.asarray(sim.bodies["rotation"] if _is_fluid(sim) else sim.rotations, dtype=float)
     if sim.dim == 2:
         return rot.reshape(-1, 1)
     w = np.clip(rot[:, 0], -1.0, 1.0)
@@ -478,8 +480,10 @@ def record(sim, probes=None) -> dict:
     """One recorded state of ``sim`` for time-series plots: ``time`` and ``dim``; for a fluid
     simulation ``wall_force`` and ``wall_moment`` (from :meth:`~floe.Simulation.wall_loads`),
     ``wall_names`` and, with ``probes`` (k, dim), ``probe_pressure`` (:func:`probe_pressures`);
-    for a body simulation ``position``, ``angle`` (2D angle, 3D rotation vector), ``velocity``,
-    ``angular_velocity`` and ``contact_force``, one row per body."""
+    for a body simulation, and a fluid simulation that has bodies, ``position`` (centre of mass),
+    ``angle`` (2D angle, 3D rotation vector), ``velocity``, ``angular_velocity`` and
+    ``contact_force``, one row per body, and in a fluid scene also ``hydraulic_force`` and
+    ``hydraulic_torque`` (the fluid's load averaged over the last step)."""
     _check_simulation(sim)
     state = {"time": float(sim.time), "dim": sim.dim}
     if _is_fluid(sim):
@@ -488,12 +492,17 @@ def record(sim, probes=None) -> dict:
                      wall_names=list(sim.wall_names))
         if probes is not None:
             state["probe_pressure"] = probe_pressures(sim, probes)
-    if _is_bodies(sim):
-        angular = np.asarray(sim.angular_velocities, dtype=float)
-        state.update(position=np.asarray(sim.positions), angle=_angles(sim),
-                     velocity=np.asarray(sim.velocities),
+    if _has_bodies(sim):
+        view = _body_view(sim)
+        angular = np.asarray(view["angular_velocity"], dtype=float)
+        state.update(position=np.asarray(view["com"]), angle=_angles(sim),
+                     velocity=np.asarray(view["velocity"]),
                      angular_velocity=angular.reshape(sim.n_bodies, -1),
-                     contact_force=np.asarray(sim.contact_forces))
+                     contact_force=np.asarray(view["contact_force"]))
+        if "hydraulic_force" in view:
+            torque = np.asarray(view["hydraulic_torque"], dtype=float)
+            state.update(hydraulic_force=np.asarray(view["hydraulic_force"]),
+                         hydraulic_torque=torque.reshape(sim.n_bodies, -1))
     return state
 
 
@@ -535,14 +544,14 @@ def series(states, quantity: str, index=None) -> tuple[np.ndarray, dict[str, np.
     """Curves of ``quantity`` over recorded ``states`` (from :func:`record`): returns
     ``(times, {label: values})`` with one curve per component and per selected body, wall or
     probe (``index``: one index or a list; default all). Labels read e.g. ``"body 1 z"``,
-    ``"wall 0 x"`` or ``"probe 2"``. Quantities: see :data:`FLUID_QUANTITIES` and
-    :data:`BODY_QUANTITIES`."""
+    ``"wall 0 x"`` or ``"probe 2"``. Quantities: see :data:`FLUID_QUANTITIES`,
+    :data:`BODY_QUANTITIES` and :data:`HYDRAULIC_QUANTITIES`."""
     states = list(states)
     if not states:
         raise ValueError("states is empty: record some states first")
-    if quantity not in FLUID_QUANTITIES + BODY_QUANTITIES:
-        raise ValueError(f"quantity must be one of {list(FLUID_QUANTITIES + BODY_QUANTITIES)}, "
-                         f"got {quantity!r}")
+    known = FLUID_QUANTITIES + BODY_QUANTITIES + HYDRAULIC_QUANTITIES
+    if quantity not in known:
+        raise ValueError(f"quantity must be one of {list(known)}, got {quantity!r}")
     if quantity not in states[0]:
         raise ValueError(f"quantity {quantity!r} was not recorded (recorded: "
                          f"{sorted(k for k in states[0] if k not in ('time', 'dim', 'wall_names'))})")

@@ -77,6 +77,8 @@ QUANTITY_LABELS = {
     "probe_pressure": "pressure [Pa]", "position": "position [m]", "angle": "angle [rad]",
     "velocity": "velocity [m/s]", "angular_velocity": "angular velocity [rad/s]",
     "contact_force": "contact force [N] (N/m in 2D)",
+    "hydraulic_force": "hydraulic force [N] (N/m in 2D)",
+    "hydraulic_torque": "hydraulic torque [N·m] (N·m/m in 2D)",
 }
 
 
@@ -84,7 +86,8 @@ def history(states, quantity: str, path=None, *, index=None, reference: dict | N
             ylabel: str | None = None, **options) -> np.ndarray:
     """Plots ``quantity`` of recorded ``states`` (:class:`floe.output.Recorder`) over time:
     body ``"position"``, ``"angle"``, ``"velocity"``, ``"angular_velocity"``,
-    ``"contact_force"``; fluid ``"wall_force"``, ``"wall_moment"``, ``"probe_pressure"``.
+    ``"contact_force"`` (and in a fluid scene ``"hydraulic_force"``, ``"hydraulic_torque"``);
+    fluid ``"wall_force"``, ``"wall_moment"``, ``"probe_pressure"``.
     ``index`` picks bodies, walls or probes (default all); ``reference`` curves are keyed by the
     labels of :func:`floe.output.series` (e.g. ``"body 1 z"``). ``options`` go to
     :func:`time_series`."""
