@@ -104,6 +104,29 @@ def test_restart_with_moving_bodies_gives_the_same_trajectory(dim, tmp_path):
                   tmp_path / "bodies_in_fluid.npz")
 
 
+def test_the_last_steps_loads_come_back_with_a_checkpoint(tmp_path):
+    """The outputs of the last step (hydraulic and contact loads of a fluid scene, contact
+    forces of a body simulation) read the same right after a restore as before the save."""
+    fluid = bodies_in_the_dam_break(2)
+    fluid.steps(150)
+    fluid.save_checkpoint(tmp_path / "fluid.npz")
+    resumed = bodies_in_the_dam_break(2)
+    resumed.load_checkpoint(tmp_path / "fluid.npz")
+    for name in ("body_step_loads", "body_contact_loads"):
+        before, after = getattr(fluid, name)(), getattr(resumed, name)()
+        assert np.abs(before[0]).max() > 0.0, name
+        for a, b in zip(before, after, strict=True):
+            assert np.array_equal(a, b), name
+    bodies = hard_boxes(2)
+    bodies.step(300)
+    bodies.save_checkpoint(tmp_path / "bodies.npz")
+    again = hard_boxes(2)
+    again.load_checkpoint(tmp_path / "bodies.npz")
+    assert np.abs(bodies.contact_forces).max() > 0.0
+    assert np.array_equal(again.contact_forces, bodies.contact_forces)
+    assert np.array_equal(again.contact_torques, bodies.contact_torques)
+
+
 def test_body_states_in_a_checkpoint_must_fit_the_scene(tmp_path):
     """A checkpoint of the scene with its balls held has no body states, and the scene with
     them free refuses it (and the other way round); body entries of the wrong length are named."""

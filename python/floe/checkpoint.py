@@ -5,10 +5,11 @@ A fluid checkpoint holds the particles (in their current order), the clock, the 
 of the walls and the positions the neighbour lists were last built at (the lists are rebuilt
 from those, so the resumed run takes exactly the same arithmetic); with moving bodies also their
 states, their contacts' state (as in a body checkpoint) and the positions of the particles and
-of the body elements the particle–element lists were last built at. A body (DEM) checkpoint holds
-every body's state, the soft pairs with their tangential springs, the poses the soft pair list
-was built at and the last step's hard impulses (the warm start of the next solve). Neither
-holds the scene: build the scene again (in code or from its scene file), then restore.
+of the body elements the particle–element lists were last built at, and the last step's hydraulic
+loads. A body (DEM) checkpoint holds every body's state, the soft pairs with their tangential
+springs, the poses the soft pair list was built at, the last step's hard impulses (the warm
+start of the next solve) and its contact loads. Neither holds the scene: build the scene
+again (in code or from its scene file), then restore.
 """
 
 from __future__ import annotations

@@ -291,6 +291,7 @@ macro_rules! body_bindings {
             use crate::convert::to_array2;
             use crate::run::run_detached;
             use floe_step::$d::body::math::{angular_components, AngularVector, Rotation, Vector, ANGULAR_DIM, DIM};
+            use floe_step::$d::body::bodies::Load;
             use floe_step::$d::body::{BodySet, BodyShape, BodyState, Locks, Motion, RigidBody, Trajectory};
             use floe_step::$d::contact::geometry::ContactPoint;
             use floe_step::$d::contact::hard::ImpulsePoint;
@@ -557,7 +558,36 @@ macro_rules! body_bindings {
                 d.set_item("hard_friction", scalars(|p| p.friction))?;
                 d.set_item("hard_size", scalars(|p| p.size))?;
                 d.set_item("hard_normal_impulse", scalars(|p| p.normal_impulse))?;
-                d.set_item("hard_tangential_impulse", to_array2(py, flat(hard.iter().map(|p| &p.tangential_impulse)), DIM)?)
+                d.set_item("hard_tangential_impulse", to_array2(py, flat(hard.iter().map(|p| &p.tangential_impulse)), DIM)?)?;
+                put_loads(d, "last_contact", &c.loads)
+            }
+
+            /// Writes `loads` into the checkpoint dict `d` as `<prefix>_force` (n, dim) and
+            /// `<prefix>_torque` (n, angular dim).
+            pub fn put_loads(d: &Bound<'_, pyo3::types::PyDict>, prefix: &str, loads: &[Load]) -> PyResult<()> {
+                let py = d.py();
+                let torques: Vec<f64> = loads.iter().flat_map(|l| angular_components(&l.torque)).collect();
+                d.set_item(format!("{prefix}_force"), to_array2(py, flat(loads.iter().map(|l| &l.force)), DIM)?)?;
+                d.set_item(format!("{prefix}_torque"), to_array2(py, torques, ANGULAR_DIM)?)
+            }
+
+            /// The loads written by [`put_loads`] (none when the checkpoint has no such entries:
+            /// one written before they were kept).
+            pub fn take_loads(state: &Bound<'_, pyo3::types::PyDict>, prefix: &str) -> PyResult<Vec<Load>> {
+                let (force_key, torque_key) = (format!("{prefix}_force"), format!("{prefix}_torque"));
+                if !state.contains(&force_key)? {
+                    return Ok(Vec::new());
+                }
+                let forces = vectors_of(state, &force_key)?;
+                let torques: Vec<AngularVector> = crate::checkpoint::rows_of(state, &torque_key, ANGULAR_DIM)?
+                    .iter()
+                    .map(|r| h::angular(&torque_key, r))
+                    .collect::<Result<_, String>>()
+                    .map_err(PyValueError::new_err)?;
+                if forces.len() != torques.len() {
+                    return Err(PyValueError::new_err(format!("checkpoint {force_key} and {torque_key} disagree in length")));
+                }
+                Ok(forces.into_iter().zip(torques).map(|(force, torque)| Load { force, torque }).collect())
             }
 
             /// The contact state written by [`put_contacts`].
@@ -600,7 +630,7 @@ macro_rules! body_bindings {
                         p
                     })
                     .collect();
-                Ok(ContactState { soft, built_at, hard })
+                Ok(ContactState { soft, built_at, hard, loads: take_loads(state, "last_contact")? })
             }
 
             #[pyclass(name = $sim_name, module = "floe._core")]

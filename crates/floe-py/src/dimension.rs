@@ -466,6 +466,7 @@ macro_rules! dimension_bindings {
                         crate::bodies::$d::put_contacts(&d, &b.contacts)?;
                         d.set_item("wall_list_origin", to_array2(py, flat(&b.wall_list_origin), DIM)?)?;
                         d.set_item("element_list_origin", to_array2(py, flat(&b.element_list_origin), DIM)?)?;
+                        crate::bodies::$d::put_loads(&d, "last_hydraulic", &b.hydraulic)?;
                     }
                     Ok(d)
                 }
@@ -512,6 +513,7 @@ macro_rules! dimension_bindings {
                                 contacts: crate::bodies::$d::take_contacts(state)?,
                                 wall_list_origin: vectors("wall_list_origin")?,
                                 element_list_origin: vectors("element_list_origin")?,
+                                hydraulic: crate::bodies::$d::take_loads(state, "last_hydraulic")?,
                             }),
                             false => None,
                         },

@@ -137,6 +137,7 @@ macro_rules! dem_checkpoint_tests {
                 for threads in [2, 1] {
                     let mut resumed = make(threads);
                     resumed.restore(saved.clone()).unwrap();
+                    assert_eq!(resumed.contact_loads(), first.contact_loads(), "{name}: the last step's contact loads");
                     for _ in 0..300 {
                         resumed.step().unwrap();
                     }
@@ -182,8 +183,8 @@ mod dem {
     dem_checkpoint_tests!(d3, [4, 4, 4], [3, 3, 3]);
 }
 
-/// The same with moving bodies in the fluid (issue 5): a light ball thrown into the water of
-/// the dam break (its particle–element lists are rebuilt on their own as it flies)
+/// The same with moving bodies in the fluid (issue 5): a light ball thrown over the dam break
+/// into its water (its particle–element lists are rebuilt on their own as it flies)
 /// and a heavy ball on a hard floor (a contact wall) under water, whose warm-started impulses
 /// cross the restart.
 macro_rules! body_fluid_checkpoint_tests {
@@ -214,14 +215,14 @@ macro_rules! body_fluid_checkpoint_tests {
                     RigidBody::new(floor, Vector::zeros(), Rotation::identity(), None, None, Motion::Fixed).unwrap(),
                 );
                 let mut at = Vector::from_element(0.15);
-                at[DIM - 1] = 0.4;
+                at[DIM - 1] = 0.5;
                 let mut thrown = ball(0.05, at, 500.0);
                 let mut v = Vector::zeros();
-                v[0] = 2.0;
-                v[DIM - 1] = -2.0;
+                v[0] = 3.0;
                 thrown.set_velocity(v, Default::default());
                 bodies.push(thrown);
-                let mut low = Vector::from_element(0.4);
+                let mut low = Vector::from_element(0.15);
+                low[0] = 0.4;
                 low[DIM - 1] = 0.0601;
                 bodies.push(ball(0.06, low, 2000.0));
                 let mut materials = MaterialTable::default();
@@ -264,9 +265,18 @@ macro_rules! body_fluid_checkpoint_tests {
                 for _ in 0..150 {
                     straight.step(f64::INFINITY).unwrap();
                 }
+                // The last step's loads (outputs) come back too.
+                let last_loads = |s: &Simulation| {
+                    let c = s.coupling.as_ref().unwrap();
+                    (c.step_hydraulic_loads().to_vec(), c.contacts.contact_loads().to_vec())
+                };
+                let saved_loads = last_loads(&first);
+                assert!(saved_loads.0[2].force.norm() > 0.0, "no hydraulic load on the heavy ball");
+                assert!(saved_loads.1[2].force.norm() > 0.0, "no contact load on the heavy ball");
                 for threads in [2, 1] {
                     let mut resumed = scene(threads);
                     resumed.restore(saved.clone()).unwrap();
+                    assert!(last_loads(&resumed) == saved_loads, "the last step's loads differ after the restore");
                     for _ in 0..150 {
                         resumed.step(f64::INFINITY).unwrap();
                     }

@@ -109,7 +109,7 @@ pub struct ContactSolver {
     /// The hard points of the step before, with their impulses (warm start).
     previous_hard_points: Vec<ImpulsePoint>,
     records: Vec<ContactRecord>,
-    contact_loads: Vec<Load>,
+    pub(super) contact_loads: Vec<Load>,
     last_solve: SolveReport,
 }
 

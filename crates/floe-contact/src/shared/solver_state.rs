@@ -1,8 +1,10 @@
 //! The evolving state of a [`ContactSolver`], for checkpoints: soft pairs with their tangential
 //! springs, the body poses the soft pair list was built at (so the list is not rebuilt earlier
-//! or later than in the run that was saved) and the last step's hard impulses (the warm start
-//! of the next solve). Everything else is rebuilt from these and the bodies.
+//! or later than in the run that was saved), the last step's hard impulses (the warm start
+//! of the next solve) and its contact loads (an output). Everything else is rebuilt from these
+//! and the bodies, except the last step's contact list (empty until the next step).
 
+use super::body::bodies::Load;
 use super::body::RigidBody;
 use super::geometry::ContactPoint;
 use super::hard::ImpulsePoint;
@@ -36,6 +38,8 @@ pub struct ContactState {
     pub built_at: Vec<(Vector, Rotation)>,
     /// Hard contact points of the last step with their impulses.
     pub hard: Vec<ImpulsePoint>,
+    /// Contact force and torque on every body over the last step (empty: zero).
+    pub loads: Vec<Load>,
 }
 
 impl ContactSolver {
@@ -55,6 +59,7 @@ impl ContactSolver {
                 .collect(),
             built_at: self.built_at.clone(),
             hard: self.hard_points.clone(),
+            loads: self.contact_loads.clone(),
         }
     }
 
@@ -73,6 +78,8 @@ impl ContactSolver {
         self.incidence.build(&self.soft_pairs, bodies.len());
         self.built_at = state.built_at;
         self.hard_points = state.hard;
+        self.contact_loads = state.loads;
+        self.contact_loads.resize(bodies.len(), Load::default());
         Ok(())
     }
 
@@ -106,6 +113,12 @@ impl ContactSolver {
             if !(c.point.is_finite_all() && c.normal.is_finite_all() && p.normal_impulse.is_finite()) {
                 return Err(format!("hard point {k} is not finite"));
             }
+        }
+        if !state.loads.is_empty() && state.loads.len() != bodies.len() {
+            return Err(format!("contact loads are given for {} of {} bodies", state.loads.len(), bodies.len()));
+        }
+        if let Some(i) = state.loads.iter().position(|l| !(l.force.is_finite_all() && l.torque.is_finite_all())) {
+            return Err(format!("the contact load of body {i} is not finite"));
         }
         Ok(())
     }

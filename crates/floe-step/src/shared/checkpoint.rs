@@ -9,6 +9,7 @@
 //! bodies' states, their contacts' state and where the particle–element lists were last built
 //! (they are rebuilt on their own when a body moves).
 
+use super::body::bodies::Load;
 use super::body::BodyState;
 use super::contact::ContactState;
 use super::dem::DemSimulation;
@@ -58,6 +59,8 @@ pub struct MovingBodies {
     pub wall_list_origin: Vec<Vector>,
     /// Body element positions the particle–element lists were last built at.
     pub element_list_origin: Vec<Vector>,
+    /// Hydraulic load on every body averaged over the last step (an output; empty: zero).
+    pub hydraulic: Vec<Load>,
 }
 
 /// The first body state in `states` that is not finite, as an error naming it.
@@ -95,6 +98,7 @@ impl Simulation {
                     contacts: c.contacts.state(),
                     wall_list_origin: wall_list_origin.to_vec(),
                     element_list_origin: element_list_origin.to_vec(),
+                    hydraulic: c.step_hydraulic_loads().to_vec(),
                 }
             }),
         }
@@ -167,6 +171,8 @@ impl Simulation {
                 body.state = *s;
             }
             coupling.contacts.restore_state(b.contacts, &coupling.bodies.bodies).expect("checked");
+            coupling.step_hydraulic = b.hydraulic;
+            coupling.step_hydraulic.resize(coupling.bodies.len(), Load::default());
             if !b.wall_list_origin.is_empty() && !self.list_origin().is_empty() {
                 self.build_wall_lists_at(b.wall_list_origin, &b.element_list_origin);
             }
@@ -190,6 +196,12 @@ impl Simulation {
         let m = coupling.element_count();
         if !b.wall_list_origin.is_empty() && b.element_list_origin.len() != m {
             return Err(format!("checkpoint element_list_origin has {} entries, the bodies have {m} elements", b.element_list_origin.len()));
+        }
+        if !b.hydraulic.is_empty() && b.hydraulic.len() != count {
+            return Err(format!("checkpoint has hydraulic loads for {} of {count} bodies", b.hydraulic.len()));
+        }
+        if b.hydraulic.iter().any(|l| !(l.force.is_finite_all() && l.torque.is_finite_all())) {
+            return Err("checkpoint hydraulic loads are not finite".into());
         }
         if !(b.wall_list_origin.iter().chain(&b.element_list_origin).all(|x| x.is_finite_all())) {
             return Err("checkpoint list origins are not finite".into());
