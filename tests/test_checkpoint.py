@@ -22,17 +22,18 @@ def dam_break(dim, threads=2):
 
 
 def bodies_in_the_dam_break(dim, threads=2, motion="dynamic"):
-    """The dam break with a light ball thrown into the water (it moves fast enough for its
-    particle–element lists to be rebuilt on their own) and a heavy ball on a hard floor (a
+    """The dam break with a light ball thrown over it into the water (it moves fast enough for
+    its particle–element lists to be rebuilt on their own) and a heavy ball on a hard floor (a
     contact wall) under water, whose warm-started contact impulses cross the restart (with
     ``motion="fixed"``, the same scene with both balls held)."""
     scene = dam_break_scene(dim, threads)
     up = [0.0] * (dim - 1) + [1.0]
     scene.add_half_space([0.0] * dim, up)
     held = motion == "fixed"
-    scene.add_ball(0.05, [0.15] * (dim - 1) + [0.4], density=None if held else 500.0, motion=motion,
-                   velocity=None if held else [2.0] + [0.0] * (dim - 2) + [-2.0])
-    scene.add_ball(0.06, [0.4] * (dim - 1) + [0.0601], density=None if held else 2000.0, motion=motion)
+    scene.add_ball(0.05, [0.15] * (dim - 1) + [0.5], density=None if held else 500.0, motion=motion,
+                   velocity=None if held else [3.0] + [0.0] * (dim - 1))
+    scene.add_ball(0.06, [0.4] + [0.15] * (dim - 2) + [0.06001], density=None if held else 2000.0,
+                   motion=motion)
     return scene.build()
 
 

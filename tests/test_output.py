@@ -125,14 +125,16 @@ def test_body_series_reads_back(tmp_path, dim):
     np.testing.assert_allclose(centres[-1].point_data["contact_force"][:, -1], sim.contact_forces[:, -1])
 
 
-def floating_tank(dim):
-    """The small tank with a light ball floating in it and a hard floor (a contact wall)."""
+def floating_tank(dim, motion="dynamic"):
+    """The small tank with a light ball floating in it (or held there) and a hard floor (a
+    contact wall)."""
     dx = 0.01 if dim == 2 else 0.015
     scene = floe.Scene(dim, dx, threads=2)
     scene.add_box_walls([0.0] * dim, [0.3] * (dim - 1) + [0.2])
     scene.fill_box([0.0] * dim, [0.3] * (dim - 1) + [0.08])
     scene.add_half_space([0.0] * dim, [0.0] * (dim - 1) + [1.0])
-    scene.add_ball(0.03, [0.15] * (dim - 1) + [0.09], density=500.0)
+    scene.add_ball(0.03, [0.15] * (dim - 1) + [0.09], density=500.0 if motion == "dynamic" else None,
+                   motion=motion)
     return scene.build()
 
 
@@ -250,6 +252,20 @@ def test_recorded_histories_of_bodies_in_water(dim):
     _, angles = rec.series("angle")
     assert len(angles) == 2 * (1 if dim == 2 else 3)
     assert output.series(rec.states, "contact_force")[1]["body 0 z"].shape == (2,)
+
+
+def test_held_bodies_record_the_load_of_the_current_state():
+    """A held body keeps no step loads: its recorded and written hydraulic load is that of the
+    current state (body_loads), not zeros."""
+    sim = floating_tank(2, motion="fixed")
+    assert not sim.bodies_move
+    rec = output.Recorder()
+    sim.run(0.01, output_interval=0.01, callback=rec)
+    _, lift = rec.series("hydraulic_force", index=1)
+    force, _ = sim.body_loads()
+    assert lift["body 1 z"][-1] == force[1][1] > 0.0
+    data = output.body_centres_polydata(sim).point_data
+    assert data["hydraulic_force"][1, 2] == force[1][1]
 
 
 def test_writing_leaves_the_run_alone(tmp_path):

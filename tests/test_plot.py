@@ -111,6 +111,8 @@ def test_a_fluid_scene_draws_its_own_bodies():
     without = plot.state(sim, window_size=SIZE, show_bodies=False)
     assert_picture(drawn)
     assert np.abs(drawn.astype(int) - without).sum() > 0
+    with pytest.raises(ValueError, match="bodies of its own"):
+        plot.state(sim, bodies=bodies(2), window_size=SIZE)
 
 
 def test_bad_arguments(fluid2d, tmp_path):

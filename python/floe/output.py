@@ -16,7 +16,8 @@ shows it as one multiblock data set per time):
 * ``body_centres``: the bodies' centres of mass as points with ``velocity``,
   ``angular_velocity``, ``contact_force``, ``contact_torque``, ``mass`` and ``body``, and in a
   fluid scene also ``hydraulic_force`` and ``hydraulic_torque`` (the fluid's load averaged
-  over the last step, :meth:`floe.Simulation.body_step_loads`).
+  over the last step, :meth:`floe.Simulation.body_step_loads`, or when no body moves the load
+  of the current state, :meth:`floe.Simulation.body_loads`).
 
 2D data live in the x–z plane: a point (x, z) is written as (x, 0, z) and vectors likewise;
 angular velocities and torques of 2D bodies stay one number (about the −y axis, turning x
@@ -82,7 +83,9 @@ def _body_view(sim) -> dict[str, np.ndarray]:
     if _is_fluid(sim):
         state = sim.bodies
         contact_force, contact_torque = sim.body_contact_loads()
-        hydraulic_force, hydraulic_torque = sim.body_step_loads()
+        # The step's mean load when bodies move; the current state's when none does (held
+        # bodies keep no step loads, and reading body_loads() leaves the run as it is).
+        hydraulic_force, hydraulic_torque = sim.body_step_loads() if sim.bodies_move else sim.body_loads()
         return dict(com=state["com"], velocity=state["velocity"], angular_velocity=state["angular_velocity"],
                     mass=state["mass"], contact_force=contact_force, contact_torque=contact_torque,
                     hydraulic_force=hydraulic_force, hydraulic_torque=hydraulic_torque)
@@ -483,7 +486,8 @@ def record(sim, probes=None) -> dict:
     for a body simulation, and a fluid simulation that has bodies, ``position`` (centre of mass),
     ``angle`` (2D angle, 3D rotation vector), ``velocity``, ``angular_velocity`` and
     ``contact_force``, one row per body, and in a fluid scene also ``hydraulic_force`` and
-    ``hydraulic_torque`` (the fluid's load averaged over the last step)."""
+    ``hydraulic_torque`` (the fluid's load averaged over the last step; when no body moves, the
+    load of the current state)."""
     _check_simulation(sim)
     state = {"time": float(sim.time), "dim": sim.dim}
     if _is_fluid(sim):

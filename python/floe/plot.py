@@ -84,7 +84,9 @@ def field_values(sim, field) -> np.ndarray:
 def _split(sim, bodies):
     """(fluid simulation or None, body simulation or None) from ``state``'s arguments."""
     fluid = sim if sim is not None and output._is_fluid(sim) else None
-    if fluid is not None and bodies is None and output._has_bodies(sim):
+    if fluid is not None and output._has_bodies(sim):
+        if bodies is not None:
+            raise ValueError("sim has bodies of its own, which are drawn with it: leave out bodies=")
         bodies = sim  # a simulation of fluid and bodies draws both
     elif sim is not None and fluid is None:
         if not output._is_bodies(sim):
@@ -175,11 +177,16 @@ def _outline_loop(faces: np.ndarray) -> np.ndarray | None:
 
 def body_meshes(bodies, resolution: int = 24, half_space_extent: float = 1.0) -> tuple[list, list]:
     """(surfaces, outlines) of every body in its current pose: in 3D triangle surfaces and no
-    outlines; in 2D filled polygons for closed outlines and their segments as outlines."""
+    outlines; in 2D filled polygons for closed outlines and their segments as outlines. Of a
+    fluid simulation only the bodies in the water are drawn (its contact walls, such as a floor
+    half-space, lie on its walls, which are drawn anyway)."""
     import pyvista as pv
 
     surfaces, outlines = [], []
+    wet = output._is_fluid(bodies)
     for i in range(bodies.n_bodies):
+        if wet and bodies.body_elements(i).start == bodies.body_elements(i).stop:
+            continue
         vertices, faces = bodies.surface_mesh(i, resolution, half_space_extent)
         vertices, faces = np.asarray(vertices, dtype=float), np.asarray(faces, dtype=np.int64)
         pts = output.embed(vertices, bodies.dim)
@@ -386,8 +393,8 @@ def state(sim=None, field="pressure", path=None, *, bodies=None, window_size=(80
     sim : a :class:`floe.Simulation` (particles, walls and the bodies in the water) or a
         :class:`floe.BodySimulation`.
     field : what colours the particles: one of :data:`FIELDS` or an array, one value each.
-    bodies : a :class:`floe.BodySimulation` whose bodies are drawn with the fluid (when ``sim``
-        has none of its own).
+    bodies : a :class:`floe.BodySimulation` whose bodies are drawn with the fluid (only when
+        ``sim`` has none of its own).
     window_size : (width, height) in pixels.
     camera : ``"xz"`` (default in 2D: x to the right, z up, seen from −y, parallel projection),
         ``"iso"`` (default in 3D), ``"xy"``, ``"yz"``, or a pyvista camera position

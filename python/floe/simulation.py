@@ -166,6 +166,8 @@ class Simulation(CheckpointMixin):
 
     # --------------------------------------------------------------- bodies
     n_bodies = property(lambda self: self._core.n_bodies, doc="Number of bodies (contact walls included).")
+    bodies_move = property(lambda self: self._core.bodies_move,
+                           doc="Whether some body moves (free or on a prescribed motion).")
 
     @property
     def bodies(self) -> dict:
@@ -183,7 +185,8 @@ class Simulation(CheckpointMixin):
     def body_step_loads(self) -> tuple[np.ndarray, np.ndarray]:
         """Hydraulic force and torque on every moving-scene body averaged over the last step (the
         Runge–Kutta weighted mean of its stage loads: Δt times it is the momentum the fluid gave
-        the body in that step); zeros before the first step or when no body moves."""
+        the body in that step); zeros before the first step or when no body moves (then
+        :meth:`body_loads` gives the load of the current state)."""
         return self._core.body_step_loads()
 
     def body_contact_loads(self) -> tuple[np.ndarray, np.ndarray]:

@@ -471,7 +471,6 @@ macro_rules! body_bindings {
                 Ok((f, t))
             }
 
-            /// Rigid bodies and contacts without fluid (use `floe.BodySimulation`).
             /// Surface mesh of `bodies[index]` in its current pose: world-frame vertices (n, dim)
             /// and faces (m, dim) of vertex indices (see `BodySimulation.surface_mesh`).
             pub fn surface_mesh<'py>(
@@ -633,6 +632,7 @@ macro_rules! body_bindings {
                 Ok(ContactState { soft, built_at, hard, loads: take_loads(state, "last_contact")? })
             }
 
+            /// Rigid bodies and contacts without fluid (use `floe.BodySimulation`).
             #[pyclass(name = $sim_name, module = "floe._core")]
             pub struct $Sim {
                 inner: DemSimulation,

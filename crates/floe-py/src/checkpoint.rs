@@ -6,8 +6,12 @@ use pyo3::exceptions::PyValueError;
 use pyo3::prelude::*;
 use pyo3::types::PyDict;
 
-/// Version of the checkpoint layout; a checkpoint of another version is refused.
-pub const FORMAT: u32 = 1;
+/// Version of the checkpoint layout written; a checkpoint of another version is refused except
+/// [`OLDEST_FORMAT`] and later (2 added the moving bodies of fluid scenes and the last step's
+/// loads, which a reader of version 1 would have ignored).
+pub const FORMAT: u32 = 2;
+/// Oldest layout still read (its missing entries read as none).
+pub const OLDEST_FORMAT: u32 = 1;
 
 /// The entry `key` of `dict`, or a ValueError naming it.
 pub fn entry<'py>(dict: &Bound<'py, PyDict>, key: &str) -> PyResult<Bound<'py, PyAny>> {
@@ -43,8 +47,8 @@ pub fn array_of<T: numpy::Element + Copy>(dict: &Bound<'_, PyDict>, key: &str) -
 /// Checks the layout version and the dimension.
 pub fn check_header(dict: &Bound<'_, PyDict>, kind: &str, dim: usize) -> PyResult<()> {
     let format: u32 = scalar(dict, "format")?;
-    if format != FORMAT {
-        return Err(PyValueError::new_err(format!("checkpoint format {format} is not {FORMAT}")));
+    if !(OLDEST_FORMAT..=FORMAT).contains(&format) {
+        return Err(PyValueError::new_err(format!("checkpoint format {format} is not {OLDEST_FORMAT} to {FORMAT}")));
     }
     let found: String = scalar(dict, "kind")?;
     if found != kind {

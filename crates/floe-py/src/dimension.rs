@@ -541,6 +541,11 @@ macro_rules! dimension_bindings {
                     let m: Vec<f64> = loads.iter().flat_map(|l| floe_math::$d::angular_components(&l.moment)).collect();
                     Ok((to_array2(py, f, DIM)?, to_array2(py, m, floe_math::$d::ANGULAR_DIM)?))
                 }
+                /// Whether some body moves (free or on a prescribed motion).
+                #[getter]
+                fn bodies_move(&self) -> bool {
+                    self.inner.coupling.as_ref().is_some_and(|c| c.moving)
+                }
                 /// Number of bodies.
                 #[getter]
                 fn n_bodies(&self) -> usize {

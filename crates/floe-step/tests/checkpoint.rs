@@ -138,6 +138,7 @@ macro_rules! dem_checkpoint_tests {
                     let mut resumed = make(threads);
                     resumed.restore(saved.clone()).unwrap();
                     assert_eq!(resumed.contact_loads(), first.contact_loads(), "{name}: the last step's contact loads");
+                    assert!(first.contact_loads().iter().any(|l| l.force.norm() > 0.0) || name == "soft column");
                     for _ in 0..300 {
                         resumed.step().unwrap();
                     }
@@ -223,7 +224,7 @@ macro_rules! body_fluid_checkpoint_tests {
                 bodies.push(thrown);
                 let mut low = Vector::from_element(0.15);
                 low[0] = 0.4;
-                low[DIM - 1] = 0.0601;
+                low[DIM - 1] = 0.06001;
                 bodies.push(ball(0.06, low, 2000.0));
                 let mut materials = MaterialTable::default();
                 materials.add(Material::default()).unwrap();
@@ -311,9 +312,11 @@ macro_rules! body_fluid_checkpoint_tests {
                 let after = sim.checkpoint();
                 let states = |c: &floe_step::$d::Checkpoint| c.bodies.as_ref().unwrap().states.clone();
                 assert!(after.particles.position == before.particles.position && states(&after) == states(&before));
-                if !good.bodies.as_ref().unwrap().contacts.hard.is_empty() {
-                    assert!(sim.restore(hard).unwrap_err().contains("hard point 0"));
-                }
+                assert!(
+                    !good.bodies.as_ref().unwrap().contacts.hard.is_empty(),
+                    "the heavy ball does not touch the floor"
+                );
+                assert!(sim.restore(hard).unwrap_err().contains("hard point 0"));
             }
         }
     };

@@ -100,7 +100,7 @@ pub struct ContactSolver {
     soft_average: Vec<(f64, Vector)>,
     soft_stage: Vec<Load>,
     soft_step: Vec<Load>,
-    hard_records_from: usize,
+    pub(super) hard_records_from: usize,
     pub(super) built_at: Vec<(Vector, Rotation)>,
     skin: f64,
     pub(super) soft_possible: bool,
@@ -108,9 +108,9 @@ pub struct ContactSolver {
     pub(super) hard_points: Vec<ImpulsePoint>,
     /// The hard points of the step before, with their impulses (warm start).
     previous_hard_points: Vec<ImpulsePoint>,
-    records: Vec<ContactRecord>,
+    pub(super) records: Vec<ContactRecord>,
     pub(super) contact_loads: Vec<Load>,
-    last_solve: SolveReport,
+    pub(super) last_solve: SolveReport,
 }
 
 fn is_soft_shape(body: &RigidBody) -> bool {

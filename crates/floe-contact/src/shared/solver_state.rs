@@ -80,6 +80,10 @@ impl ContactSolver {
         self.hard_points = state.hard;
         self.contact_loads = state.loads;
         self.contact_loads.resize(bodies.len(), Load::default());
+        // The last step's contact list and solve report are not kept: none until the next step.
+        self.records.clear();
+        self.hard_records_from = 0;
+        self.last_solve = Default::default();
         Ok(())
     }
 

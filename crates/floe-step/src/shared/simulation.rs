@@ -276,6 +276,8 @@ impl Simulation {
     /// Drops the neighbour lists' reference, so that the next step builds them anew.
     pub(crate) fn forget_lists(&mut self) {
         self.list_origin.clear();
+        self.wall_origin.clear();
+        self.element_origin.clear();
     }
 
     /// The positions the neighbour lists were built at.
