@@ -117,16 +117,17 @@ def test_ice_block_floats_at_its_archimedes_draft_and_stays_still(aspect, per_th
 
 @pytest.mark.slow
 @pytest.mark.heavy
-@pytest.mark.parametrize(("aspect", "per_thickness"), [(1.0, 8), (1.0, 10), (4.0, 6)])
+@pytest.mark.parametrize(("aspect", "per_thickness"), [(1.0, 8), (1.0, 10), (4.0, 6), (4.0, 8)])
 def test_3d_ice_block_floats_at_its_archimedes_draft_and_stays_still(aspect, per_thickness):
-    """3D slab, run 1 s (`heavy`: 10–45 min each on this project's 2-core machine, left out
-    unless `python -m pytest --heavy`; 1:1 t/8 and 4:1 t/6 passed in 17–19 min side by side on
-    2026-12-22). Measured with the same scene, its relaxation in five 0.2 s parts (draft error,
-    drift, largest tilt): 1:1 t/8 −0.72%, 0.080%/s, 0.0057 rad (8.7k particles); 1:1 t/10
-    +0.23%, 0.076%/s, 0.0004 rad (17.1k; 42 min beside another 3D run); 4:1 t/6 −0.42%,
-    0.27%/s, 0.0048 rad (12.4k). 1:1 at t/6 reads −1.11% (0.33%/s, 0.023 rad), and with only
-    0.1 m (3 Δx) of water beside it the block heaved ±4% through the relaxation, so the 1:1
-    slab's two resolutions are t/8 and t/10; 4:1 has only t/6 so far (t/8: 29k particles)."""
+    """3D slab, run 1 s (`heavy`: 10–55 min each on this project's 2-core machine, left out
+    unless `python -m pytest --heavy`; 1:1 t/8 and 4:1 t/6 passed in 17–19 min side by side,
+    1:1 t/10 in 42 min and 4:1 t/8 in 55 min side by side, on 2026-12-22). Measured with the
+    same scene, its relaxation in five 0.2 s parts (draft error, drift, largest tilt): 1:1 t/8
+    −0.72%, 0.080%/s, 0.0057 rad (8.7k particles); 1:1 t/10 +0.23%, 0.076%/s, 0.0004 rad
+    (17.1k); 4:1 t/6 −0.42%, 0.27%/s, 0.0048 rad (12.4k); 4:1 t/8 −0.61%, 0.056%/s, 0.0004 rad
+    (29.3k). 1:1 at t/6 reads −1.11% (0.33%/s, 0.023 rad), and with only 0.1 m (3 Δx) of water
+    beside it the block heaved ±4% through the relaxation, so the 1:1 slab's two resolutions
+    are t/8 and t/10."""
     late, drift, largest_tilt = floats_at_rest(aspect, per_thickness, 1.0, dim=3)
     assert late == pytest.approx(0.917, rel=0.01)
     assert drift < 0.01
