@@ -77,20 +77,26 @@ def _has_bodies(sim) -> bool:
     return _is_bodies(sim) or (_is_fluid(sim) and getattr(sim, "n_bodies", 0) > 0)
 
 
-def _body_view(sim) -> dict[str, np.ndarray]:
-    """Centre of mass, velocity, angular velocity, mass and contact loads of every body of
-    either simulation kind (and the hydraulic loads in a fluid scene), by point-data name."""
+def _body_view(sim, loads: bool = True) -> dict[str, np.ndarray]:
+    """Centre of mass, velocity, angular velocity and mass of every body of either simulation
+    kind and, with ``loads``, its contact loads (and the hydraulic loads in a fluid scene), by
+    point-data name."""
     if _is_fluid(sim):
         state = sim.bodies
-        contact_force, contact_torque = sim.body_contact_loads()
-        # The step's mean load when bodies move; the current state's when none does (held
-        # bodies keep no step loads, and reading body_loads() leaves the run as it is).
-        hydraulic_force, hydraulic_torque = sim.body_step_loads() if sim.bodies_move else sim.body_loads()
-        return dict(com=state["com"], velocity=state["velocity"], angular_velocity=state["angular_velocity"],
-                    mass=state["mass"], contact_force=contact_force, contact_torque=contact_torque,
-                    hydraulic_force=hydraulic_force, hydraulic_torque=hydraulic_torque)
-    return dict(com=sim.positions, velocity=sim.velocities, angular_velocity=sim.angular_velocities,
-                mass=sim.masses, contact_force=sim.contact_forces, contact_torque=sim.contact_torques)
+        view = dict(com=state["com"], velocity=state["velocity"], angular_velocity=state["angular_velocity"],
+                    mass=state["mass"])
+        if loads:
+            view["contact_force"], view["contact_torque"] = sim.body_contact_loads()
+            # The step's mean load when bodies move; the current state's when none does (held
+            # bodies keep no step loads, and reading body_loads() leaves the run as it is).
+            hydraulic = sim.body_step_loads() if sim.bodies_move else sim.body_loads()
+            view["hydraulic_force"], view["hydraulic_torque"] = hydraulic
+        return view
+    view = dict(com=sim.positions, velocity=sim.velocities, angular_velocity=sim.angular_velocities,
+                mass=sim.masses)
+    if loads:
+        view.update(contact_force=sim.contact_forces, contact_torque=sim.contact_torques)
+    return view
 
 
 def _check_simulation(sim) -> None:
@@ -148,7 +154,7 @@ def bodies_polydata(sim, resolution: int = 24, half_space_extent: float = 1.0):
     ``resolution`` and ``half_space_extent`` are passed to ``sim.surface_mesh``."""
     import pyvista as pv
 
-    view = _body_view(sim)
+    view = _body_view(sim, loads=False)
     centres, velocities, angular = view["com"], view["velocity"], view["angular_velocity"]
     points, cells, body, velocity = [], [], [], []
     offset = 0

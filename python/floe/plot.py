@@ -183,10 +183,7 @@ def body_meshes(bodies, resolution: int = 24, half_space_extent: float = 1.0) ->
     import pyvista as pv
 
     surfaces, outlines = [], []
-    wet = output._is_fluid(bodies)
-    for i in range(bodies.n_bodies):
-        if wet and bodies.body_elements(i).start == bodies.body_elements(i).stop:
-            continue
+    for i in bodies.wet_bodies() if output._is_fluid(bodies) else range(bodies.n_bodies):
         vertices, faces = bodies.surface_mesh(i, resolution, half_space_extent)
         vertices, faces = np.asarray(vertices, dtype=float), np.asarray(faces, dtype=np.int64)
         pts = output.embed(vertices, bodies.dim)

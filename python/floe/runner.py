@@ -160,7 +160,7 @@ def _fluid_columns(sim):
     columns = ["time", "steps", "total_mass", "kinetic_energy", "max_speed"]
     for i, name in enumerate(sim.wall_names):
         columns += [f"wall{i}_{name}_f{a}" for a in axes]
-    wet = _wet_bodies(sim)
+    wet = sim.wet_bodies()
     for i in wet:
         columns += [f"body{i}_{a}" for a in axes] + [f"body{i}_v{a}" for a in axes]
 
@@ -176,11 +176,6 @@ def _fluid_columns(sim):
                 *(repr(float(x)) for x in np.ravel(forces)), *(repr(float(x)) for x in motion)]
 
     return columns, row
-
-
-def _wet_bodies(sim) -> list[int]:
-    """The bodies of a fluid simulation that carry boundary elements (not contact walls)."""
-    return [i for i in range(sim.n_bodies) if sim.body_elements(i).stop > sim.body_elements(i).start]
 
 
 def _body_columns(sim):

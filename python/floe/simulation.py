@@ -202,6 +202,11 @@ class Simulation(CheckpointMixin):
         start, end = ranges[int(body)]
         return slice(start, end)
 
+    def wet_bodies(self) -> list[int]:
+        """The bodies in the water: those with boundary elements (contact walls, such as a floor
+        half-space, have none)."""
+        return [i for i, (start, end) in enumerate(self._core.body_element_ranges()) if end > start]
+
     def surface_mesh(self, body: int, resolution: int = 24, half_space_extent: float = 1.0):
         """Surface of body ``body`` in its current pose (for pictures and the VTK output), as
         :meth:`floe.BodySimulation.surface_mesh`: world-frame ``vertices`` (n, dim) [m] and

@@ -511,13 +511,17 @@ macro_rules! body_bindings {
                 Ok(rows.iter().map(|r| h::rotation_from_raw(r)).collect())
             }
 
+            fn angulars_of(state: &Bound<'_, pyo3::types::PyDict>, key: &str) -> PyResult<Vec<AngularVector>> {
+                crate::checkpoint::rows_of(state, key, ANGULAR_DIM)?
+                    .iter()
+                    .map(|r| h::angular(key, r))
+                    .collect::<Result<_, String>>()
+                    .map_err(PyValueError::new_err)
+            }
+
             /// The body states written by [`put_states`].
             pub fn take_states(state: &Bound<'_, pyo3::types::PyDict>) -> PyResult<Vec<BodyState>> {
-                let angular: Vec<AngularVector> = crate::checkpoint::rows_of(state, "angular_velocity", ANGULAR_DIM)?
-                    .iter()
-                    .map(|r| h::angular("angular_velocity", r))
-                    .collect::<Result<_, String>>()
-                    .map_err(PyValueError::new_err)?;
+                let angular = angulars_of(state, "angular_velocity")?;
                 let (com, rotation, velocity) = (vectors_of(state, "com")?, rotations_of(state, "rotation")?, vectors_of(state, "velocity")?);
                 let n = com.len();
                 if rotation.len() != n || velocity.len() != n || angular.len() != n {
@@ -577,12 +581,7 @@ macro_rules! body_bindings {
                 if !state.contains(&force_key)? {
                     return Ok(Vec::new());
                 }
-                let forces = vectors_of(state, &force_key)?;
-                let torques: Vec<AngularVector> = crate::checkpoint::rows_of(state, &torque_key, ANGULAR_DIM)?
-                    .iter()
-                    .map(|r| h::angular(&torque_key, r))
-                    .collect::<Result<_, String>>()
-                    .map_err(PyValueError::new_err)?;
+                let (forces, torques) = (vectors_of(state, &force_key)?, angulars_of(state, &torque_key)?);
                 if forces.len() != torques.len() {
                     return Err(PyValueError::new_err(format!("checkpoint {force_key} and {torque_key} disagree in length")));
                 }

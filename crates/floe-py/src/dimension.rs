@@ -435,7 +435,6 @@ macro_rules! dimension_bindings {
                     let sim = &mut self.inner;
                     py.detach(|| sim.relax_with(duration, tau, free_bodies)).map_err(|e| crate::SimulationError::new_err(e.to_string()))
                 }
-                /// Pressure on every element (3.73) for the current state.
                 /// The full evolving state (see `floe_step::Checkpoint`) as a dict of arrays.
                 fn checkpoint<'py>(&self, py: Python<'py>) -> PyResult<Bound<'py, pyo3::types::PyDict>> {
                     let c = self.inner.checkpoint();
@@ -521,6 +520,7 @@ macro_rules! dimension_bindings {
                     self.inner.restore(c).map_err(PyValueError::new_err)
                 }
 
+                /// Pressure on every element (3.73) for the current state.
                 fn element_pressures<'py>(&mut self, py: Python<'py>) -> Bound<'py, PyArray1<f64>> {
                     let sim = &mut self.inner;
                     let p = py.detach(|| sim.element_pressures());

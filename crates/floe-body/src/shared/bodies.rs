@@ -27,6 +27,13 @@ impl Default for Load {
     }
 }
 
+impl Load {
+    /// Whether force and torque are finite.
+    pub fn is_finite(&self) -> bool {
+        self.force.is_finite_all() && self.torque.is_finite_all()
+    }
+}
+
 /// All the bodies of a scene, with gravity and the state at the start of the current step.
 #[derive(Clone, Debug)]
 pub struct BodySet {

@@ -121,7 +121,7 @@ impl ContactSolver {
         if !state.loads.is_empty() && state.loads.len() != bodies.len() {
             return Err(format!("contact loads are given for {} of {} bodies", state.loads.len(), bodies.len()));
         }
-        if let Some(i) = state.loads.iter().position(|l| !(l.force.is_finite_all() && l.torque.is_finite_all())) {
+        if let Some(i) = state.loads.iter().position(|l| !l.is_finite()) {
             return Err(format!("the contact load of body {i} is not finite"));
         }
         Ok(())

@@ -200,7 +200,7 @@ impl Simulation {
         if !b.hydraulic.is_empty() && b.hydraulic.len() != count {
             return Err(format!("checkpoint has hydraulic loads for {} of {count} bodies", b.hydraulic.len()));
         }
-        if b.hydraulic.iter().any(|l| !(l.force.is_finite_all() && l.torque.is_finite_all())) {
+        if b.hydraulic.iter().any(|l| !l.is_finite()) {
             return Err("checkpoint hydraulic loads are not finite".into());
         }
         if !(b.wall_list_origin.iter().chain(&b.element_list_origin).all(|x| x.is_finite_all())) {

@@ -264,13 +264,9 @@ impl Simulation {
     }
 
     /// The positions of the particles and of the body elements the particle–element lists
-    /// were last built at (moving bodies only; else both empty).
+    /// were last built at (the particles' only with moving bodies).
     pub(crate) fn wall_list_origins(&self) -> (&[Vector], &[Vector]) {
-        if self.bodies_move() {
-            (&self.wall_origin, &self.element_origin)
-        } else {
-            (&[], &[])
-        }
+        (&self.wall_origin, &self.element_origin)
     }
 
     /// Drops the neighbour lists' reference, so that the next step builds them anew.
