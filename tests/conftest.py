@@ -49,7 +49,7 @@ def pytest_addoption(parser):
 def pytest_collection_modifyitems(config, items):
     """Leaves out the `heavy` tests unless ``--heavy`` is given, and runs the `slow` tests first
     (otherwise in their usual order), so that with pytest-xdist handing out one test at a time
-    (`--maxschedchunk 1`, the README's command) no worker is left with one long test at the end
+    (`--dist loadgroup`, the README's command) no worker is left with one long test at the end
     while the others idle."""
     if not config.getoption("--heavy"):
         heavy = [item for item in items if item.get_closest_marker("heavy") is not None]

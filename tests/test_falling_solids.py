@@ -26,7 +26,8 @@ DURATION = {500.0: 3.0, 1000.0: 3.0, 2000.0: 4.0}
 
 @functools.cache
 def rest(density):
-    """The rest state of the square of `density` (each case runs once per session)."""
+    """The rest state of the square of `density` (each case runs once per worker; the tests of
+    one density share an `xdist_group`, so that the README's `--dist loadgroup` runs it once)."""
     result = falling.run(density, dx=0.01, duration=DURATION[density])
     state = falling.rest_state(result)
     print(f"\n{density:g} kg/m³: {state} ({result['particles']} particles, {result['steps']} steps, "
@@ -34,6 +35,7 @@ def rest(density):
     return state
 
 
+@pytest.mark.xdist_group("falling-500")
 def test_light_square_floats_corner_down():
     """500 kg/m³: the rest angle is 45° within 3° (the analysis in floe.falling), and it floats
     (part of it above, part below the surface). (It still turns by about 2°/s towards 45° at
@@ -56,17 +58,20 @@ FLOATS_HIGH = "a dropped square floats high (issue 5): 0.39 submerged at 500 kg/
 
 
 @pytest.mark.xfail(strict=True, reason=FLOATS_HIGH)
+@pytest.mark.xdist_group("falling-500")
 def test_light_square_floats_half_submerged():
     """500 kg/m³: half its area under the surface within 2% (Archimedes)."""
     assert abs(rest(500.0)["submerged"] / 0.5 - 1.0) < 0.02
 
 
+@pytest.mark.xdist_group("falling-1000")
 def test_neutral_square_stays_off_the_floor():
     """1000 kg/m³: it does not sink to the floor (lowest corner above Δx/2)."""
     assert rest(1000.0)["lowest"] > 0.005
 
 
 @pytest.mark.xfail(strict=True, reason=FLOATS_HIGH)
+@pytest.mark.xdist_group("falling-1000")
 def test_neutral_square_stays_submerged():
     """1000 kg/m³: at most 10% of its area above the surface (suspended, not floating)."""
     assert rest(1000.0)["submerged"] > 0.9

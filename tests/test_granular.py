@@ -33,6 +33,7 @@ def collapses_2d():
     return results
 
 
+@pytest.mark.xdist_group("granular-2d")
 def test_bulk_weight_of_the_2d_pile_is_28_4_kn(collapses_2d):
     assert WEIGHT_2D == pytest.approx(28.4e3, rel=2e-3)
     for r in collapses_2d.values():
@@ -41,6 +42,7 @@ def test_bulk_weight_of_the_2d_pile_is_28_4_kn(collapses_2d):
         assert abs(r.floor_force[0]) < 0.01 * r.weight
 
 
+@pytest.mark.xdist_group("granular-2d")
 def test_2d_run_out_grows_as_the_friction_angle_falls(collapses_2d):
     assert collapses_2d[40.0].run_out < collapses_2d[30.0].run_out < collapses_2d[20.0].run_out
 
