@@ -60,15 +60,15 @@ def resting(shape):
     return np.array(rows), volume, size
 
 
-@pytest.mark.parametrize("shape, tolerance", [("disc", 0.06), ("box", 0.04)])
-def test_body_on_the_floor_stays_and_the_floor_carries_weight_minus_buoyancy(shape, tolerance):
+@pytest.mark.parametrize("shape", ["disc", "box"])
+def test_body_on_the_floor_stays_and_the_floor_carries_weight_minus_buoyancy(shape):
     """2D at Δx = H/40 (disc with soft contact, box with hard contact), 2 s after a 0.5 s
     relaxation: the centre moves less than 1% of the size, and the contact force averaged over
-    the 2 s equals (ρ_b − ρ0) g V within `tolerance`. Measured 2026-12-22: disc 1.054 (hydraulic
-    0.947 ρ0 g V, drift 0.6 mm), box 0.996 (hydraulic 0.979, drift 0.09 mm); before the
-    renormalised force was limited to well-conditioned particles the disc read 1.029 (0.972).
-    The issue asks 2%; at twice the resolution the closure over-reads (disc 1.16, box 1.06
-    ρ0 g V, measured before that limit), see film.rs."""
+    the 2 s equals (ρ_b − ρ0) g V within 2% (the issue's bound). Measured 2026-12-22: disc
+    0.9987 (hydraulic 1.0024 ρ0 g V, drift 0.3 mm), box 0.9905 (hydraulic 1.0102, drift
+    0.09 mm); at H/80 (0.5 s) the hydraulic force reads 0.982 (disc) and 1.008 (box). Before
+    the closure read the whole body by the particles' pressures (film.rs) the disc read 1.054
+    and 0.85, the box 0.996 and 0.94."""
     rows, volume, size = resting(shape)
     drift = np.linalg.norm(rows[:, 1:3] - rows[0, 1:3], axis=1).max()
     expected = (RHO_BODY - RHO) * G * volume
@@ -77,4 +77,4 @@ def test_body_on_the_floor_stays_and_the_floor_carries_weight_minus_buoyancy(sha
           f"{rows[:, 4].mean() / (RHO * G * volume):.4f}, drift {drift:.2e} m "
           f"(x {rows[-1, 1] - rows[0, 1]:+.2e}, y {rows[-1, 2] - rows[0, 2]:+.2e})")
     assert drift < 0.01 * size, drift
-    assert abs(contact / expected - 1.0) < tolerance
+    assert abs(contact / expected - 1.0) < 0.02

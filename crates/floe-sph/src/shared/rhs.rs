@@ -689,6 +689,13 @@ impl FluidSolver {
         RhsSummary { max_signal_speed, max_acceleration, interacting_pairs: interacting }
     }
 
+    /// The bulk lattice moment λ (`(1/DIM) tr Σ_b ω_b ∇_a W_ab ⊗ (x_b − x_a)` on the regular
+    /// lattice): the scheme's pressure force on a linear pressure field is `−λ ω_a ∇P`, so
+    /// water at rest carries its weight with a particle pressure gradient of `ρ g / λ`.
+    pub fn lattice_moment(&self) -> f64 {
+        self.lattice.moment
+    }
+
     /// The momentum rate
     /// `L_k` each element gives the fluid, from the last [`FluidSolver::rhs`] of this state, so
     /// that `Σ_k L_k` equals the total non-gravity force on the fluid to round-off (the force

@@ -7,28 +7,38 @@
 //! floor feels 0.1% of its buoyancy instead of all of it. In the real flow that gap holds a
 //! film of water at the pressure of the water around it.
 //!
-//! The closure gives a body element within a gap g of a facing surface (a wall element or an
-//! element of another body, with normals within 60° of opposite) the film pressure `p_f`
-//! with weight `w(g)` (1 up to [`FULL_GAP`] Δx, 0 from [`NO_GAP`] Δx, linear between): its
-//! load becomes `(1 − w) L_k + w p_f s_k n_k` (the fluid's `L_k`, METHOD-NOTES §6). The
-//! difference `c_k = w (p_f s_k n_k − L_k)` is a force between the two solids, not with the
-//! fluid: the fluid keeps exchanging exactly `L_k` with the body, the facing body (when it is
-//! one) receives `+c_k` at the same point, so momentum and angular momentum stay exact; a
+//! The closure reads a body with an element in a film by the particles' pressures instead of
+//! its element loads. An element within a gap g of a facing surface (a wall element or an
+//! element of another body, with normals within 60° of opposite) has the film weight `w(g)`
+//! (1 up to [`FULL_GAP`] Δx, 0 from [`NO_GAP`] Δx, linear between); with `W` the largest of
+//! its body, every element k of that body takes the load `(1 − W) L_k + W λ p_k s_k n_k` (the
+//! fluid's `L_k`, METHOD-NOTES §6). `p_k` is the Shepard mean of the nearby particles'
+//! pressures brought hydrostatically to the element,
+//! `Σ_a ω_a W_ka (P_a + ρ0 g·(x_k − x_a)) / Σ_a ω_a W_ka`; an element with no particle in reach
+//! takes that of the nearest element of its body that has one, brought to it the same way (a
+//! film continues the pressure of the water it opens into). λ is the bulk lattice moment
+//! ([`FluidSolver::lattice_moment`], 0.974 in 2D and 0.979 in 3D at h = 1.3 Δx): the scheme's
+//! pressure force reads λ of a linear pressure gradient, so water at rest carries its weight
+//! with particle pressures rising by ρ0 g / λ per metre, and `λ Σ_k p_k s_k n_k` over a closed
+//! surface is its buoyancy.
+//!
+//! The difference `c_k = W (λ p_k s_k n_k − L_k)` is a force between two solids, not with the
+//! fluid: the fluid keeps exchanging exactly `L_k` with the body; the surface element k faces
+//! (or, for an element facing nothing, the surface most of the body's film faces) receives
+//! `+c_k` at the element when it is a body, so momentum and angular momentum stay exact; a
 //! facing wall takes it like a contact force (it is not in the walls' fluid loads).
 //!
-//! `p_f` is the Shepard mean of the nearby particles' pressures brought hydrostatically to the
-//! element, `Σ_a ω_a W_ka (P_a + ρ0 g·(x_k − x_a)) / Σ_a ω_a W_ka`; an element with no
-//! particle in reach takes that of the nearest element of its body that has one, brought to
-//! it the same way (a film continues the pressure of the water it opens into).
-//!
-//! Measured (2D, 0.5 m of water, 2000 kg/m³, hydraulic force over ρ0 g V): a disc of radius
-//! 8 Δx 0.947 and 16 Δx 1.16; a box of 16 × 8 Δx 0.979 and 32 × 16 Δx 1.06 (the finer two
-//! before the renormalised force was limited to well-conditioned particles). A buoyancy is the
-//! small difference of large pressures (here ρ0 g H under the body against ρ0 g V / width), and
-//! the particles' pressures read the water 1–4% differently from the elements' loads near a
-//! wall, depending on resolution: the closure does not converge yet (issue 5). Shifting `p_f`
-//! by the body's mean difference between the two over its wetted elements made the box 0.995
-//! and 1.009 but the finer disc 1.70, so it was left out.
+//! Why the whole body: a buoyancy is the small difference of large pressures (here ρ0 g H
+//! under the body against ρ0 g V / width), and an element's load is not a local reading (the
+//! consistent walls share each particle's renormalisation among its elements: single element
+//! pressures of a resting disc range from −5 to +7 times the hydrostatic one, though they add
+//! up right). Replacing the loads of the film's elements only, by their Shepard pressures
+//! (`(1 − w_k) L_k + w_k p_k s_k n_k`), gave hydraulic forces over ρ0 g V of 0.947 and 1.16
+//! (disc of radius 8 Δx and 16 Δx resting on the floor under 0.5 m of water, 2000 kg/m³) and
+//! 0.979 and 1.06 (box of 16 × 8 Δx and 32 × 16 Δx); adding `(1 − σ_k/σ_ref) p_k s_k n_k` for
+//! the fluid each element misses (`σ_k = Σ_a ω_a |G_ak| / s_k` ahead of it) 1.037, 1.171, 0.924
+//! and 1.031. Reading the whole body gives 1.006 and 0.982 (disc), 1.010 and 1.008 (box), the
+//! mean over 0.5 s after a 0.5 s relaxation.
 
 use super::body::bodies::Load;
 use super::body::math::moment;
@@ -104,15 +114,9 @@ fn facing_gap(
     })
 }
 
-/// A body element with particles in reach: its row and the Shepard pressure brought to it.
-#[derive(Clone, Copy, Debug)]
-struct Wetted {
-    row: usize,
-    pressure: f64,
-}
-
 /// Shepard mean of the pressures of the particles `near` a body element at `xk`, brought
-/// hydrostatically to it; None when no particle is in reach.
+/// hydrostatically to it, `Σ_a ω_a W_ka (P_a + ρ0 g·(x_k − x_a)) / Σ_a ω_a W_ka`; None when no
+/// particle is in reach.
 fn shepard_pressure(solver: &FluidSolver, positions: &[Vector], volumes: &[f64], xk: &Vector, near: &[u32]) -> Option<f64> {
     let (mut sum, mut weight) = (0.0, 0.0);
     let rho_g = solver.gravity * solver.eos.rho0;
@@ -126,11 +130,61 @@ fn shepard_pressure(solver: &FluidSolver, positions: &[Vector], volumes: &[f64],
     (weight > 0.0).then(|| sum / weight)
 }
 
+/// The film pressures of the elements in `rows` (one body): the Shepard pressure of each
+/// element with particles in reach, and for the others that of the nearest element that has
+/// some, brought hydrostatically to it (a film continues the pressure of the water it opens
+/// into); None for a dry body.
+fn film_pressures(
+    solver: &FluidSolver,
+    elements: &Elements,
+    first: usize,
+    rows: std::ops::Range<usize>,
+    positions: &[Vector],
+    volumes: &[f64],
+    near_particles: &NeighbourList,
+) -> Option<Vec<f64>> {
+    let readings: Vec<Option<f64>> = rows
+        .clone()
+        .into_par_iter()
+        .map(|row| shepard_pressure(solver, positions, volumes, &elements.position[first + row], near_particles.of(row)))
+        .collect();
+    let wetted: Vec<usize> = (0..readings.len()).filter(|&i| readings[i].is_some()).collect();
+    if wetted.is_empty() {
+        return None;
+    }
+    let rho_g = solver.gravity * solver.eos.rho0;
+    let position = |i: usize| elements.position[first + rows.start + i];
+    Some(
+        (0..readings.len())
+            .into_par_iter()
+            .map(|i| {
+                readings[i].unwrap_or_else(|| {
+                    let offset = |j: usize| solver.periodic.nearest(position(i) - position(j));
+                    let source = *wetted
+                        .iter()
+                        .min_by(|&&a, &&b| offset(a).norm_squared().total_cmp(&offset(b).norm_squared()))
+                        .expect("wetted is not empty");
+                    readings[source].expect("wetted") + rho_g.dot(&offset(source))
+                })
+            })
+            .collect(),
+    )
+}
+
 /// Applies the film closure to the momentum rates `rates` the body elements give the fluid
 /// (element `coupling.first_element + i` in row i, as are the rows of `near_particles`, the
 /// particles within reach of every body element, and of `near_elements`, the scene elements
 /// within reach), of the state at `positions`/`volumes` the solver was last evaluated at;
 /// returns the bodies' loads (hydraulic plus film, 3.74 and 4.9).
+///
+/// A body with an element in a film (weight `W`, the largest [`film_weight`] of its
+/// elements) is read by the particles' pressures: each of its elements takes the load
+/// `(1 − W) L_k + W λ p_k s_k n_k`, with `p_k` its film pressure ([`film_pressures`]) and λ
+/// the bulk lattice moment ([`FluidSolver::lattice_moment`]; the particle pressures of water
+/// at rest rise by ρ g / λ per metre, of which the scheme's pressure force reads λ). The
+/// difference from `L_k` goes to the surface that element faces, or, for an element facing
+/// nothing, to the surface most of the body's film faces (a wall takes it like a contact
+/// force), at the element.
 #[allow(clippy::too_many_arguments)]
 pub fn closed_hydraulic_loads(
     coupling: &BodyCoupling,
@@ -152,37 +206,34 @@ pub fn closed_hydraulic_loads(
                 .filter(|(w, _)| *w > 0.0)
         })
         .collect();
-    let rho_g = solver.gravity * solver.eos.rho0;
-    let distance = |k: usize, row: usize| solver.periodic.nearest(elements.position[k] - elements.position[first + row]);
+    let lambda = solver.lattice_moment();
     let mut reactions = Vec::new();
     for range in &coupling.element_ranges {
         let rows = range.start - first..range.end - first;
-        if !gaps[rows.clone()].iter().any(Option::is_some) {
+        let in_film = &gaps[rows.clone()];
+        let blend = in_film.iter().flatten().map(|(w, _)| *w).fold(0.0, f64::max);
+        if blend == 0.0 {
             continue;
         }
-        let wetted: Vec<Wetted> = rows
-            .clone()
-            .into_par_iter()
-            .filter_map(|row| {
-                let k = first + row;
-                shepard_pressure(solver, positions, volumes, &elements.position[k], near_particles.of(row))
-                    .map(|pressure| Wetted { row, pressure })
-            })
-            .collect();
-        if wetted.is_empty() {
+        let Some(pressures) = film_pressures(solver, elements, first, rows.clone(), positions, volumes, near_particles)
+        else {
             continue; // a dry body: no water for a film to open into
+        };
+        // The surface most of the film faces (None: a wall), for the elements facing nothing.
+        let mut weights: Vec<(Option<usize>, f64)> = Vec::new();
+        for (w, other) in in_film.iter().flatten() {
+            match weights.iter_mut().find(|(o, _)| o == other) {
+                Some(entry) => entry.1 += w,
+                None => weights.push((*other, *w)),
+            }
         }
-        for row in rows {
-            let Some((w, other)) = gaps[row] else { continue };
+        let principal = weights.iter().max_by(|a, b| a.1.total_cmp(&b.1)).and_then(|(o, _)| *o);
+        for (i, row) in rows.enumerate() {
             let k = first + row;
-            let source = wetted
-                .iter()
-                .min_by(|a, b| distance(k, a.row).norm_squared().total_cmp(&distance(k, b.row).norm_squared()))
-                .expect("wetted is not empty");
-            let p_film = source.pressure + rho_g.dot(&distance(k, source.row));
-            let correction = (elements.normal[k] * (p_film * elements.size[k]) - rates[row]) * w;
+            let read = elements.normal[k] * (lambda * pressures[i] * elements.size[k]);
+            let correction = (read - rates[row]) * blend;
             rates[row] += correction;
-            if let Some(facing) = other {
+            if let Some(facing) = gaps[row].map_or(principal, |(_, other)| other) {
                 reactions.push(Reaction { body: facing, force: correction, point: elements.position[k] });
             }
         }
