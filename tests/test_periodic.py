@@ -107,6 +107,42 @@ def test_fluid_and_free_body_in_a_periodic_box_conserve_momentum(dim):
         assert com[0] < start[0] - 0.1  # it went through x = 0.4 and came back at x = 0
 
 
+def test_film_between_two_bodies_keeps_the_momentum_of_fluid_and_bodies():
+    """Two free discs in the periodic box without gravity, one 0.2 Δx from the other and driven
+    into it at 0.5 m/s (hard contact): the film closure reads both by the particles' pressures
+    and hands each element's difference to the disc it faces, at the element, so it is a force
+    between the two bodies and the total momentum of fluid plus bodies stays what it was to
+    1e-10 over 300 steps (Newton's third law)."""
+    dx, length, radius = 0.02, 0.4, 0.06
+    periodic = {axis: (0.0, length) for axis in range(2)}
+    scene = floe.Scene(2, dx, c0=20.0, gravity=[0.0, 0.0], periodic=periodic)
+    scene.add_fluid(lattice([0.0, 0.0], [length, length], dx))
+    material = scene.add_material(restitution=0.5, friction=0.3)
+    left = scene.add_ball(radius, [0.2 - radius - 0.1 * dx, 0.2], density=800.0, material=material,
+                          velocity=[0.5, 0.0])
+    right = scene.add_ball(radius, [0.2 + radius + 0.1 * dx, 0.21], density=800.0, material=material)
+    sim = scene.build()
+
+    def momentum():
+        state = sim.bodies
+        bodies = (state["mass"][:, None] * state["velocity"]).sum(axis=0)
+        return np.array(sim.total_momentum()) + bodies
+
+    # The closure is on: each disc's hydraulic force is not the sum of its element loads.
+    forces = sim.element_forces()
+    closed, _ = sim.body_loads()
+    raw = [forces[sim.body_elements(b)].sum(axis=0) for b in (left, right)]
+    film = max(np.abs(closed[b] - raw[i]).max() for i, b in enumerate((left, right)))
+    total0 = momentum()
+    sim.steps(300)
+    drift = np.abs(momentum() - total0).max() / np.abs(total0).max()
+    print(f"\nfilm share of the load {film:.3e} N/m, momentum drift {drift:.2e}, right disc at "
+          f"{sim.bodies['com'][right]}")
+    assert film > 1e-3 * np.abs(raw[0]).max()
+    assert sim.bodies["velocity"][right][0] > 0.05  # it was pushed
+    assert drift < 1e-10
+
+
 def test_periodic_settings_are_checked():
     with pytest.raises(ValueError, match="unknown axis 'y'"):
         floe.Scene(2, 0.01, periodic={"y": (0.0, 1.0)})

@@ -28,6 +28,11 @@
 //! `+c_k` at the element when it is a body, so momentum and angular momentum stay exact; a
 //! facing wall takes it like a contact force (it is not in the walls' fluid loads).
 //!
+//! The particles' pressures leave out the acoustic part of the wall Riemann problem
+//! (`P*_ak − P_a`, of order ρ0 c0 times the approach speed), so a body driven fast into a
+//! surface feels less of the water it squeezes out once within [`NO_GAP`] Δx of it; there
+//! the contact takes over.
+//!
 //! Why the whole body: a buoyancy is the small difference of large pressures (here ρ0 g H
 //! under the body against ρ0 g V / width), and an element's load is not a local reading (the
 //! consistent walls share each particle's renormalisation among its elements: single element
