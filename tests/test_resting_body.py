@@ -6,8 +6,8 @@ surface, the part pressed against the floor included (a film of water at the pre
 it: the floor is not sealed), so its hydraulic force is ρ0 g V upwards and the contact force
 at rest is (ρ_b − ρ0) g V. The particles cannot enter the gap near the contact (a dry wedge
 √(2RΔx) wide on each side for a disc of radius R); the film closure of ``floe-step``'s
-``film`` module gives the elements there the pressure of the water the gap opens into.
-Without it the disc below felt 0.1% of its buoyancy."""
+``film`` module then reads the body by the particles' pressures, the gap's elements taking
+that of the water the gap opens into. Without it the disc below felt 0.1% of its buoyancy."""
 
 import numpy as np
 import pytest
@@ -67,8 +67,8 @@ def test_body_on_the_floor_stays_and_the_floor_carries_weight_minus_buoyancy(sha
     the 2 s equals (ρ_b − ρ0) g V within 2% (the issue's bound). Measured 2026-12-22: disc
     0.9987 (hydraulic 1.0024 ρ0 g V, drift 0.3 mm), box 0.9905 (hydraulic 1.0102, drift
     0.09 mm); at H/80 (0.5 s) the hydraulic force reads 0.982 (disc) and 1.008 (box). Before
-    the closure read the whole body by the particles' pressures (film.rs) the disc read 1.054
-    and 0.85, the box 0.996 and 0.94."""
+    the closure read the whole body by the particles' pressures (film.rs) the contact force
+    read 1.054 (H/40) and 0.85 (H/80) for the disc, 0.996 and 0.94 for the box."""
     rows, volume, size = resting(shape)
     drift = np.linalg.norm(rows[:, 1:3] - rows[0, 1:3], axis=1).max()
     expected = (RHO_BODY - RHO) * G * volume
