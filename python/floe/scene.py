@@ -61,6 +61,11 @@ class Scene(BodyBuilder, SceneFileMixin):
     wall_contact : coefficient α of the contact pressure α·ρ0·c0²·max(0, 1 − d/0.2h)² that keeps
         particles off walls in impacts (never acts in still water; default 0.1); 0 switches it
         off.
+    wall_shift : coefficient α of near-wall shifting (consistent walls): a particle left with
+        a hole between it and a wall or body, as a body entering the water leaves under it, is
+        carried towards the surface (never closer than Δx/2) at up to α·c0·h·|∇C| until its
+        kernel sum matches the walls' fluid fraction; zero on a relaxed lattice (default 0.1);
+        0 switches it off.
     domain : (lower, upper) bounds outside which a particle stops the run; default: the walls'
         bounding box grown by 4h (no bounds when there are no walls or some axis is
         periodic). Not checked along periodic axes.
@@ -96,6 +101,7 @@ class Scene(BodyBuilder, SceneFileMixin):
         domain=None,
         wall_reconstruction: float = 0.5,
         wall_contact: float = 0.1,
+        wall_shift: float = 0.1,
         walls: str = "consistent",
         gamma_floor: float = 0.6,
         periodic=None,
@@ -135,6 +141,7 @@ class Scene(BodyBuilder, SceneFileMixin):
             domain=domain,
             wall_reconstruction=real("wall_reconstruction", wall_reconstruction, 0.0, 1.0),
             wall_contact=real("wall_contact", wall_contact, 0.0),
+            wall_shift=real("wall_shift", wall_shift, 0.0),
             walls=choice("walls", walls, WALLS),
             gamma_floor=real("gamma_floor", gamma_floor, 1e-3, 1.0),
             periodic=None if periodic is None else periodic_axes(periodic, dim),

@@ -57,7 +57,7 @@ macro_rules! dimension_bindings {
 
                 /// Sets every option at once (strings for the choices; `c0 = None` is automatic).
                 #[allow(clippy::too_many_arguments)]
-                #[pyo3(signature = (*, h_factor, kernel, c0, rho0, gamma, order, limiter, gradient, riemann, cfl, gravity, threads, domain, wall_reconstruction = 0.5, wall_contact = 0.05, walls = "consistent", gamma_floor = 0.6, periodic = None))]
+                #[pyo3(signature = (*, h_factor, kernel, c0, rho0, gamma, order, limiter, gradient, riemann, cfl, gravity, threads, domain, wall_reconstruction = 0.5, wall_contact = 0.1, wall_shift = 0.1, walls = "consistent", gamma_floor = 0.6, periodic = None))]
                 fn configure(
                     &mut self,
                     h_factor: f64,
@@ -75,6 +75,7 @@ macro_rules! dimension_bindings {
                     domain: Option<(Vec<f64>, Vec<f64>)>,
                     wall_reconstruction: f64,
                     wall_contact: f64,
+                    wall_shift: f64,
                     walls: &str,
                     gamma_floor: f64,
                     periodic: Option<Vec<Option<(f64, f64)>>>,
@@ -130,6 +131,7 @@ macro_rules! dimension_bindings {
                     c.cfl = cfl;
                     c.wall_reconstruction = wall_reconstruction;
                     c.wall_contact = wall_contact;
+                    c.wall_shift = wall_shift;
                     c.walls = match walls {
                         "consistent" => WallTreatment::Consistent,
                         "fraction" => WallTreatment::Fraction,

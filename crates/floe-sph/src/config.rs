@@ -121,6 +121,15 @@ pub struct FluidConfig {
     /// particle ran 6% Δx through a side wall late in the sloshing at 0.02 (K = 0.5) and
     /// 1.4% Δx at 0.05 (K = 0.3, slow particles renormalised next to a splash); none at 0.1.
     pub wall_contact: f64,
+    /// Coefficient α of near-wall shifting (consistent walls only; see
+    /// `FluidSolver::wall_shift`): a particle left with a hole between it and a wall (the
+    /// first row under a body that entered the water) is carried towards the wall at up to
+    /// α c0 h |∇C| (C the particle plus wall kernel fraction) until its kernel sum matches the
+    /// walls' fluid fraction; zero on the lattice next to walls. 0 switches it off. Default
+    /// 0.1: the dropped squares of the falling-solids case (Δx = a/10) keep 0.458 (500 kg/m³,
+    /// over 5.5–6 s) and 0.946 (1000 kg/m³, 2.5–3 s) of their area under water, against 0.39
+    /// and 0.88 without (Archimedes: 0.5 and 1).
+    pub wall_shift: f64,
     /// Wall treatment.
     pub walls: WallTreatment,
     /// Smallest fluid fraction the consistent treatment divides by (METHOD-NOTES §11: 0.6;
@@ -147,6 +156,7 @@ impl FluidConfig {
             cfl: 0.5,
             wall_reconstruction: 0.5,
             wall_contact: 0.1,
+            wall_shift: 0.1,
             walls: WallTreatment::Consistent,
             gamma_floor: 0.6,
         }
@@ -181,6 +191,9 @@ impl FluidConfig {
         }
         if !(self.wall_contact.is_finite() && self.wall_contact >= 0.0) {
             return Err(format!("wall_contact must be >= 0, got {}", self.wall_contact));
+        }
+        if !(self.wall_shift.is_finite() && self.wall_shift >= 0.0) {
+            return Err(format!("wall_shift must be >= 0, got {}", self.wall_shift));
         }
         if !(self.gamma_floor > 0.0 && self.gamma_floor <= 1.0) {
             return Err(format!("gamma_floor must lie in (0, 1], got {}", self.gamma_floor));
