@@ -1,10 +1,11 @@
 """Why a dropped body floats high (issue 5): the 500 kg/m³ square of :mod:`floe.falling`
 released 5 cm above the water (``dropped``, the test case), with its lowest corner touching it
 (``touching``), or placed half submerged at 45° with the water cut out round it (``placed``),
-optionally with another wall treatment, near-wall shifting or spacing. Prints the submerged fraction over time
-(Archimedes: 0.5), the mean over the last 0.5 s, and at the end the head ``p/(ρ0 g) + z`` of the
-particles within 1.25 Δx of the square above that of the water at the same height away from it
-(|x − x_c| > 0.15 m), which is what holds a dropped square up, and how the consistent walls see
+optionally with another wall treatment, near-wall shifting or spacing. Prints the submerged
+fraction over time (Archimedes: 0.5), the mean over the last 0.5 s, and at the end the head
+``p/(ρ0 g) + z`` of the particles within 1.25 Δx of the square above that of the water at the
+same height away from it (|x − x_c| > 0.15 m), which is what holds a dropped square up, and how
+the consistent walls see
 the first row of particles below the square's centre (within Δx of it): its kernel fraction's
 shortfall γ − Σ_b ω_b W_ab (lattice value about −0.05 to 0 at a wall, +0.09 to +0.2 under a free
 surface) and the weight of its renormalised pressure force.
@@ -71,6 +72,7 @@ def run_case(case: str, args) -> tuple[dict, dict]:
     """The time series of :func:`floe.falling.run` for `case`, and the head excess and first-row
     state at its end."""
     drop, tilt = CASES[case]
+    shift = {} if args.wall_shift is None else {"wall_shift": args.wall_shift}
     found = {}
 
     def measure(sim, square):
@@ -78,7 +80,7 @@ def run_case(case: str, args) -> tuple[dict, dict]:
         found["row"] = first_row(sim, square, args.dx)
 
     result = falling.run(500.0, dx=args.dx, duration=args.duration, threads=args.threads, drop=drop,
-                         tilt=tilt, walls=args.walls, wall_shift=args.wall_shift, at_end=measure)
+                         tilt=tilt, walls=args.walls, at_end=measure, **shift)
     return result, found
 
 
@@ -88,7 +90,7 @@ def main() -> None:
     parser.add_argument("--dx", type=float, default=0.01)
     parser.add_argument("--duration", type=float, default=3.0)
     parser.add_argument("--walls", default="consistent", choices=("consistent", "fraction", "conservative"))
-    parser.add_argument("--wall-shift", type=float, default=0.1, help="near-wall shifting α (0: off)")
+    parser.add_argument("--wall-shift", type=float, help="near-wall shifting α (0: off; default: Scene's)")
     parser.add_argument("--threads", type=int, default=0)
     args = parser.parse_args()
     for case in args.cases:
@@ -99,7 +101,8 @@ def main() -> None:
         series = "  ".join(f"{t:.1f} s: {submerged[np.argmin(abs(times - t))]:.3f}"
                            for t in np.arange(0.5, args.duration + 1e-9, 0.5))
         speed = result["particles"] * result["steps"] / result["wall"]
-        print(f"{case} ({args.walls}, wall shift {args.wall_shift:g}, dx {args.dx}): submerged {series}; "
+        shift = "default" if args.wall_shift is None else f"{args.wall_shift:g}"
+        print(f"{case} ({args.walls}, wall shift {shift}, dx {args.dx}): submerged {series}; "
               f"last 0.5 s {state['submerged']:.3f}, angle {state['angle']:.1f}°; "
               f"head next to it {1000 * found['excess']:+.1f} mm; first row ({count}): γ − kernel "
               f"fraction {shortfall:+.3f}, renormalised weight {weight:.2f}; "

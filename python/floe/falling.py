@@ -38,13 +38,13 @@ TILT = math.radians(10.0)
 
 
 def falling_scene(density: float, dx: float, threads: int = 0, drop: float = DROP, tilt: float = TILT,
-                  walls: str = "consistent", wall_shift: float = 0.1) -> tuple[Scene, int]:
+                  **options) -> tuple[Scene, int]:
     """The periodic column, its floor (boundary elements for the water, a half-space for
     contacts) and the square; returns the scene and the square's body index. ``drop`` is the
     height of its lowest corner above the water [m] (negative: released that deep in it, the
-    water cut out round it), ``tilt`` its angle [rad], ``walls`` and ``wall_shift`` the wall
-    treatment and near-wall shifting of :class:`floe.Scene`."""
-    scene = Scene(2, dx, threads=threads, periodic={"x": (0.0, WIDTH)}, walls=walls, wall_shift=wall_shift)
+    water cut out round it), ``tilt`` its angle [rad]; ``options`` (e.g. ``walls``,
+    ``wall_shift``) go to :class:`floe.Scene`."""
+    scene = Scene(2, dx, threads=threads, periodic={"x": (0.0, WIDTH)}, **options)
     scene.add_polyline_wall([[0.0, 0.0], [WIDTH, 0.0]], name="floor")
     scene.fill_box([0.0, 0.0], [WIDTH, DEPTH])
     material = scene.add_material(restitution=0.3, friction=0.5)
@@ -94,8 +94,8 @@ def run(density: float, dx: float = 0.01, duration: float = 3.0, interval: float
         threads: int = 0, at_end=None, **release) -> dict:
     """Runs the case; returns arrays ``times``, ``centres`` (n, 2), ``angles`` [rad],
     ``submerged`` (fraction), ``levels`` [m], ``lowest`` (lowest corner height [m]) and the
-    particle count, steps and wall time. ``release`` (``drop``, ``tilt``, ``walls``,
-    ``wall_shift``) goes to
+    particle count, steps and wall time. ``release`` (``drop``, ``tilt`` and Scene
+    options such as ``walls``, ``wall_shift``) goes to
     :func:`falling_scene`; ``at_end(simulation, square)``, when given, is called after the run."""
     scene, square = falling_scene(density, dx, threads, **release)
     sim = scene.build()

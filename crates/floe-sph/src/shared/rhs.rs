@@ -35,8 +35,9 @@ const NEAREST_NEIGHBOUR_REACH: f64 = 1.2;
 const SHIFT_GAP: f64 = 0.02;
 /// Distance to a wall [Δx] within which near-wall shifting stops (full from twice it): it
 /// never carries a particle into the reach of the wall contact pressure (0.2 h = 0.26 Δx).
-/// Measured on the dropped 500 kg/m³ square (as for [`SHIFT_GAP`], α = 0.1, 4.5 s): no
-/// distance gate 0.487 of its area under water, from 0.25 Δx 0.484, from 0.5 Δx 0.474 (3 s).
+/// Measured on the dropped 500 kg/m³ square (benchmarks/falling_entry.py, Δx = a/10, α = 0.1,
+/// shortfall gate from 0, no alignment gate): no distance gate 0.487 of its area under water
+/// (4.5 s), from 0.25 Δx 0.484 (4.5 s), from 0.5 Δx 0.474 (3 s).
 const SHIFT_CLOSEST: f64 = 0.25;
 /// Cosine between a particle's kernel-sum residual and its walls' normal below which
 /// near-wall shifting stops (full at 1): a free-surface particle of the top row 2.5 Δx from a
@@ -353,8 +354,7 @@ impl FluidSolver {
                 if particles.transport[a] != Transport::Lagrangian {
                     return Vector::zeros();
                 }
-                let gap = this.gamma[a] - this.grads.kernel_fraction[a] / this.lattice.shepard;
-                let short = ((gap - SHIFT_GAP) / FREE_SURFACE_BLEND).clamp(0.0, 1.0);
+                let short = ((this.support_shortfall(a) - SHIFT_GAP) / FREE_SURFACE_BLEND).clamp(0.0, 1.0);
                 if short == 0.0 {
                     return Vector::zeros();
                 }
@@ -380,12 +380,12 @@ impl FluidSolver {
                 }
                 let normal = wall / norm;
                 let residual = this.grads.kernel_sum[a] - wall;
-                let towards = -residual.dot(&normal);
-                let aligned = ((residual.dot(&normal) / residual.norm() - SHIFT_ALIGNMENT) / (1.0 - SHIFT_ALIGNMENT)).clamp(0.0, 1.0);
-                if towards >= 0.0 || aligned == 0.0 {
+                let along = residual.dot(&normal);
+                if along <= 0.0 {
                     return Vector::zeros();
                 }
-                normal * (towards * short * far * aligned * scale)
+                let aligned = ((along / residual.norm() - SHIFT_ALIGNMENT) / (1.0 - SHIFT_ALIGNMENT)).clamp(0.0, 1.0);
+                normal * (-along * short * far * aligned * scale)
             })
             .collect();
         for (u0, shift) in self.prims.transport.iter_mut().zip(shifts) {
@@ -406,8 +406,7 @@ impl FluidSolver {
         let own: Vec<f64> = (0..self.gamma.len())
             .into_par_iter()
             .map(|a| {
-                let gap = self.gamma[a] - self.grads.kernel_fraction[a] / self.lattice.shepard;
-                ((FREE_SURFACE_GAP - gap) / FREE_SURFACE_BLEND).clamp(0.0, 1.0)
+                ((FREE_SURFACE_GAP - self.support_shortfall(a)) / FREE_SURFACE_BLEND).clamp(0.0, 1.0)
             })
             .collect();
         let mut blend = std::mem::take(&mut self.blend);
@@ -426,6 +425,12 @@ impl FluidSolver {
             *out = (own[a] + share * (nearest - own[a])) * self.conditioning(a);
         });
         self.blend = blend;
+    }
+
+    /// `γ_a − Σ_b ω_b W_ab / S` (S the lattice value): how far particle a's own kernel sum
+    /// falls short of its walls' fluid fraction (a free surface or a hole in its support).
+    fn support_shortfall(&self, a: usize) -> f64 {
+        self.gamma[a] - self.grads.kernel_fraction[a] / self.lattice.shepard
     }
 
     /// How far particle a's `M_a` can be trusted for the renormalised pressure force: 1 while
