@@ -107,21 +107,29 @@ def test_fluid_and_free_body_in_a_periodic_box_conserve_momentum(dim):
         assert com[0] < start[0] - 0.1  # it went through x = 0.4 and came back at x = 0
 
 
+def two_discs_in_a_periodic_box(shift=0.0):
+    """The film scene: a box of water periodic along both axes (0.4 m, Δx = 0.02 m, no
+    gravity) with two free discs (radius 0.06 m, 800 kg/m³, hard contact), one 0.2 Δx from the
+    other and driven into it at 0.5 m/s, in the middle of the box, or with the whole scene moved
+    by `shift` along x. Returns (simulation, left, right)."""
+    dx, length, radius = 0.02, 0.4, 0.06
+    periodic = {axis: (0.0, length) for axis in range(2)}
+    scene = floe.Scene(2, dx, c0=20.0, gravity=[0.0, 0.0], periodic=periodic)
+    scene.add_fluid(lattice([0.0, 0.0], [length, length], dx) + [shift, 0.0])
+    material = scene.add_material(restitution=0.5, friction=0.3)
+    left = scene.add_ball(radius, [0.2 - radius - 0.1 * dx + shift, 0.2], density=800.0, material=material,
+                          velocity=[0.5, 0.0])
+    right = scene.add_ball(radius, [0.2 + radius + 0.1 * dx + shift, 0.21], density=800.0, material=material)
+    return scene.build(), left, right
+
+
 def test_film_between_two_bodies_keeps_the_momentum_of_fluid_and_bodies():
     """Two free discs in the periodic box without gravity, one 0.2 Δx from the other and driven
     into it at 0.5 m/s (hard contact): the film closure reads both by the particles' pressures
     and hands each element's difference to the disc it faces, at the element, so it is a force
     between the two bodies and the total momentum of fluid plus bodies stays what it was to
     1e-10 over 300 steps (Newton's third law)."""
-    dx, length, radius = 0.02, 0.4, 0.06
-    periodic = {axis: (0.0, length) for axis in range(2)}
-    scene = floe.Scene(2, dx, c0=20.0, gravity=[0.0, 0.0], periodic=periodic)
-    scene.add_fluid(lattice([0.0, 0.0], [length, length], dx))
-    material = scene.add_material(restitution=0.5, friction=0.3)
-    left = scene.add_ball(radius, [0.2 - radius - 0.1 * dx, 0.2], density=800.0, material=material,
-                          velocity=[0.5, 0.0])
-    right = scene.add_ball(radius, [0.2 + radius + 0.1 * dx, 0.21], density=800.0, material=material)
-    sim = scene.build()
+    sim, left, right = two_discs_in_a_periodic_box()
 
     def momentum():
         state = sim.bodies
@@ -160,16 +168,28 @@ def test_periodic_settings_are_checked():
         scene.build()
 
 
-def test_bodies_that_could_touch_across_the_periodic_boundary_are_refused():
-    """Contacts are not detected across a periodic boundary yet, so two bodies within reach of
-    each other only across it are an error, not a silent overlap."""
-    scene = floe.Scene(2, 0.01, periodic={"x": (0.0, 0.4)})
-    scene.add_wall_elements(*floor_elements(0.4, 0.01, 2))
-    scene.fill_box([0.0, 0.0], [0.4, 0.2])
-    scene.add_box([0.03, 0.03], [0.02, 0.1], density=500.0)
-    scene.add_box([0.03, 0.03], [0.38, 0.1], density=500.0)
-    with pytest.raises(ValueError, match="across a periodic boundary"):
-        scene.build()
+def test_bodies_collide_across_the_periodic_boundary_as_inside_the_period():
+    """The two discs of the film test meeting across the periodic boundary (the whole scene
+    moved by half the period, 10 Δx, so that the fluid's lattice maps onto itself and the
+    discs touch at x = 0 ≡ 0.4 m) move as they do meeting in the middle (translation
+    invariance): after 300 steps their positions (as nearest images), velocities and angular
+    velocities agree within 1e-9 (m, m/s, rad/s; the runs differ by the order of the sums
+    only), and the right disc was pushed, so the contact and the film acted across the
+    boundary."""
+    runs = []
+    for shift in (0.0, 0.2):
+        sim, left, right = two_discs_in_a_periodic_box(shift)
+        sim.steps(300)
+        state = sim.bodies
+        runs.append((state["com"][[left, right]] - [shift, 0.0], state["velocity"][[left, right]],
+                     state["angular_velocity"][[left, right]]))
+    (x0, u0, w0), (x1, u1, w1) = runs
+    gap = x1 - x0
+    gap[:, 0] -= 0.4 * np.round(gap[:, 0] / 0.4)
+    difference = max(np.abs(gap).max(), np.abs(u1 - u0).max(), np.abs(w1 - w0).max())
+    print(f"\nright disc {u0[1]} m/s inside, {u1[1]} across; largest difference {difference:.1e}")
+    assert u0[1][0] > 0.05
+    assert difference < 1e-9
 
 
 def test_a_periodic_scene_round_trips_through_a_scene_file(tmp_path):

@@ -76,8 +76,9 @@ class Scene(BodyBuilder, SceneFileMixin):
         interact with each other's nearest images (so walls need not close the domain there:
         lay a floor over exactly ``lo..hi``). Each period must be a whole number of spacings
         ``dx`` (a fill over ``lo..hi`` then meets itself seamlessly) and at least 2.2 kernel
-        supports long. Contacts between two bodies are not detected across a periodic
-        boundary yet: a run in which two bodies come that close stops with an error.
+        supports long. Bodies touch across a periodic boundary as anywhere else (a body
+        shorter than half the period meets the nearest image of another; one as long as the
+        period, such as a floor, meets the others where they are).
     """
 
     @recorded

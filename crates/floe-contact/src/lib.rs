@@ -13,6 +13,8 @@
 #![allow(clippy::duplicate_mod)]
 
 pub mod material;
+#[cfg(test)]
+mod test_rng;
 pub use material::{ContactModel, Material, MaterialTable, PairMaterial};
 
 macro_rules! dimension_modules {

@@ -174,3 +174,7 @@ pub fn isotropic_scalar(inertia: &AngularInertia) -> Option<f64> {
 pub fn rolling_part(w: &AngularVector, _n: &Vector) -> AngularVector {
     *w
 }
+
+/// Periodic boundaries: nearest images and wrapping (shared by the fluid and the contacts).
+#[path = "shared/periodic.rs"]
+pub mod periodic;

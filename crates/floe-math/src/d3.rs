@@ -199,3 +199,7 @@ pub fn subdivide_triangle(a: Vector, b: Vector, c: Vector, spacing: f64, mut pie
         }
     }
 }
+
+/// Periodic boundaries: nearest images and wrapping (shared by the fluid and the contacts).
+#[path = "shared/periodic.rs"]
+pub mod periodic;

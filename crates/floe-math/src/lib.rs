@@ -2,6 +2,9 @@
 //! its physics once against `math::{Vector, Matrix, ...}` and compiles it twice, once with
 //! [`d2`] and once with [`d3`] in scope. Nothing in here is physics.
 
+// `src/shared/` is compiled once per dimension on purpose, as in the other crates.
+#![allow(clippy::duplicate_mod)]
+
 pub mod d2;
 pub mod d3;
 

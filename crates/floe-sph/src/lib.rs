@@ -37,8 +37,7 @@ macro_rules! dimension_modules {
         pub mod neighbours;
         #[path = "../shared/particles.rs"]
         pub mod particles;
-        #[path = "../shared/periodic.rs"]
-        pub mod periodic;
+        pub use self::math::periodic;
         #[path = "../shared/primitives.rs"]
         pub mod primitives;
         #[path = "../shared/rhs.rs"]

@@ -14,9 +14,6 @@ pub enum FailureKind {
     TimeStepCollapse,
     /// A rigid body's position, orientation or velocity became NaN or infinite.
     BodyNonFinite,
-    /// Two bodies came within reach of each other across a periodic boundary, where contacts
-    /// are not detected yet.
-    BodiesAcrossPeriod,
 }
 
 /// A failed step: what happened, to which particle (its creation id) or body (its index), at
@@ -43,10 +40,9 @@ impl fmt::Display for StepError {
             FailureKind::Escaped => "particle left the domain",
             FailureKind::TimeStepCollapse => "time step collapsed",
             FailureKind::BodyNonFinite => "non-finite body state",
-            FailureKind::BodiesAcrossPeriod => "bodies meet across a periodic boundary",
         };
         let subject = match self.kind {
-            FailureKind::BodyNonFinite | FailureKind::BodiesAcrossPeriod => "body",
+            FailureKind::BodyNonFinite => "body",
             _ => "particle",
         };
         write!(

@@ -8,6 +8,7 @@
 //! velocity, prescribed ones are set to their trajectory at the stage time.
 
 use super::body::{BodyState, RigidBody};
+use super::math::periodic::Periodicity;
 use super::math::{combine_rotations, integrate_rotation, rotation_log, AngularVector, FiniteAll, Vector};
 use super::motion::Motion;
 use rayon::prelude::*;
@@ -82,6 +83,28 @@ impl BodySet {
         for (b, s) in self.bodies.iter_mut().zip(&self.start) {
             b.state = *s;
         }
+    }
+
+    /// Wraps every free and constant-velocity body whose centre of mass left the period of
+    /// `periodic` back into it (a body on a prescribed trajectory keeps its trajectory's
+    /// position: every distance is to nearest images, so it acts the same); true when some
+    /// body moved. Between steps only, so that the stages of a step combine positions of one
+    /// image.
+    pub fn wrap_into(&mut self, periodic: &Periodicity) -> bool {
+        if !periodic.any() {
+            return false;
+        }
+        let mut moved = false;
+        for body in &mut self.bodies {
+            if matches!(body.motion, Motion::Dynamic | Motion::Kinematic { .. }) {
+                let wrapped = periodic.wrap(&body.state.com);
+                if wrapped != body.state.com {
+                    body.state.com = wrapped;
+                    moved = true;
+                }
+            }
+        }
+        moved
     }
 
     /// The first body whose position, orientation, velocity or angular velocity is not finite.

@@ -933,20 +933,9 @@ mod tests {
     use nalgebra::{Rotation3, Unit};
     use std::f64::consts::{PI, TAU};
 
-    /// Tiny deterministic generator (64-bit LCG, Knuth's constants; upper bits used).
-    struct Lcg(u64);
+    use crate::test_rng::Lcg;
 
     impl Lcg {
-        fn next(&mut self) -> u64 {
-            self.0 = self.0.wrapping_mul(6364136223846793005).wrapping_add(1442695040888963407);
-            self.0
-        }
-        fn uniform(&mut self) -> f64 {
-            (self.next() >> 11) as f64 / (1u64 << 53) as f64
-        }
-        fn range(&mut self, lo: f64, hi: f64) -> f64 {
-            lo + (hi - lo) * self.uniform()
-        }
         fn unit(&mut self) -> Vector {
             loop {
                 let v = Vector::new(self.range(-1.0, 1.0), self.range(-1.0, 1.0), self.range(-1.0, 1.0));

@@ -6,6 +6,7 @@ use super::body::parry::math::Pose;
 use super::body::parry::query::{self, ContactManifold, DefaultQueryDispatcher, PersistentQueryDispatcher};
 use super::body::RigidBody;
 use super::math::Vector;
+use std::borrow::Cow;
 
 /// One contact point between bodies `a` and `b`.
 #[derive(Clone, Copy, Debug, PartialEq)]
@@ -16,6 +17,18 @@ pub struct ContactPoint {
     pub normal: Vector,
     /// Signed separation along the normal: negative when the bodies overlap, m.
     pub distance: f64,
+}
+
+/// `body` where its periodic image shifted by `offset` lies (borrowed as it is when the
+/// offset is zero): what the narrow phase of a pair that meets across a periodic boundary
+/// tests against.
+pub fn image_of(body: &RigidBody, offset: Vector) -> Cow<'_, RigidBody> {
+    if offset == Vector::zeros() {
+        return Cow::Borrowed(body);
+    }
+    let mut image = body.clone();
+    image.state.com += offset;
+    Cow::Owned(image)
 }
 
 /// Deepest contact between `a` and `b` within `prediction` (one point; used by the soft model,

@@ -82,12 +82,30 @@ pub struct ImpulsePoint {
     pub normal_impulse: f64,
     /// Accumulated tangential impulse, N·s.
     pub tangential_impulse: Vector,
+    /// Shift of the image of `b` that `a` touches (zero unless the two meet across a periodic
+    /// boundary): the point lies at `b`'s centre of mass plus this plus its lever arm.
+    pub offset: Vector,
 }
 
 impl ImpulsePoint {
-    /// A point between `a` and `b` with the pair's ε and μ_f.
+    /// A point between `a` and `b` (not across a periodic boundary) with the pair's ε and μ_f.
     pub fn new(a: u32, b: u32, contact: ContactPoint, restitution: f64, friction: f64, size: f64) -> Self {
-        Self { a, b, contact, restitution, friction, size, normal_impulse: 0.0, tangential_impulse: Vector::zeros() }
+        Self {
+            a,
+            b,
+            contact,
+            restitution,
+            friction,
+            size,
+            normal_impulse: 0.0,
+            tangential_impulse: Vector::zeros(),
+            offset: Vector::zeros(),
+        }
+    }
+
+    /// The same point between `a` and the image of `b` shifted by `offset`.
+    pub fn across(self, offset: Vector) -> Self {
+        Self { offset, ..self }
     }
 }
 
@@ -193,12 +211,12 @@ struct NormalRow {
 }
 
 impl NormalRow {
-    /// The normal row of `contact` between the members `a` and `b` (compact indices) of
-    /// `members`, with lever arms from the bodies' centres of mass.
-    fn new(bodies: &[RigidBody], members: &Members, (a, b): (u32, u32), contact: &ContactPoint) -> Self {
-        let (x, n) = (contact.point, contact.normal);
+    /// The normal row of the point `p` between the members `a` and `b` (compact indices) of
+    /// `members`, with lever arms from the bodies' centres of mass (`b`'s image's).
+    fn new(bodies: &[RigidBody], members: &Members, (a, b): (u32, u32), p: &ImpulsePoint) -> Self {
+        let (x, n) = (p.contact.point, p.contact.normal);
         let arm_a = x - bodies[members.body[a as usize] as usize].state.com;
-        let arm_b = x - bodies[members.body[b as usize] as usize].state.com;
+        let arm_b = x - (bodies[members.body[b as usize] as usize].state.com + p.offset);
         let (ra, rb) = (&members.response[a as usize], &members.response[b as usize]);
         let (moment_a, moment_b) = (moment(&arm_a, &n), moment(&arm_b, &n));
         let (linear_a, linear_b) = (ra.inverse_mass.component_mul(&n), rb.inverse_mass.component_mul(&n));
@@ -335,7 +353,7 @@ pub fn resolve_impulses(
         p.normal_impulse = 0.0;
         p.tangential_impulse = Vector::zeros();
         let (a, b) = (members.slot(bodies, p.a), members.slot(bodies, p.b));
-        let mut normal = NormalRow::new(bodies, &members, (a, b), &p.contact);
+        let mut normal = NormalRow::new(bodies, &members, (a, b), p);
         let v_rel = members.velocity[b as usize].at(&normal.arm_b) - members.velocity[a as usize].at(&normal.arm_a);
         let v_n = v_rel.dot(&normal.normal);
         let gap = p.contact.distance;
@@ -517,7 +535,7 @@ fn correct_positions(
             continue;
         }
         let (a, b) = (members.slot(bodies, p.a), members.slot(bodies, p.b));
-        let mut row = NormalRow::new(bodies, members, (a, b), &p.contact);
+        let mut row = NormalRow::new(bodies, members, (a, b), p);
         if !row.effective_mass.is_finite() {
             continue;
         }

@@ -10,7 +10,7 @@
 
 use super::body::bodies::Load;
 use super::body::RigidBody;
-use super::geometry::{deepest_contact, ContactPoint};
+use super::geometry::{deepest_contact, image_of, ContactPoint};
 use crate::material::SpringDashpot;
 use super::math::{angular_cross, angular_dot, angular_zero, moment, rolling_part, AngularVector, Vector};
 use rayon::prelude::*;
@@ -32,6 +32,9 @@ pub struct SoftPair {
     pub touching: bool,
     /// Effective rolling radius R* = R_a R_b / (R_a + R_b) (a wall counts as flat), m.
     pub rolling_radius: f64,
+    /// Shift of the image of `b` that `a` meets (zero unless across a periodic boundary; set
+    /// by the solver at the start of every step, as bodies wrap round only between steps).
+    pub offset: Vector,
 }
 
 /// The force one pair exerts in one stage.
@@ -78,7 +81,9 @@ fn onto_plane_keep_length(v: &Vector, n: &Vector) -> Vector {
 /// (`U ← a·Uⁿ + b·(U + Δt L)`), used to advance the stage displacement.
 #[inline]
 pub fn evaluate_pair(pair: &mut SoftPair, bodies: &[RigidBody], stage: usize, dt: f64, weight: f64) -> Option<PairForce> {
-    let (ba, bb) = (&bodies[pair.a as usize], &bodies[pair.b as usize]);
+    let ba = &bodies[pair.a as usize];
+    let image = image_of(&bodies[pair.b as usize], pair.offset);
+    let bb = &*image;
     let contact = deepest_contact(ba, bb, 0.0).filter(|c| c.distance < 0.0);
     let Some(ContactPoint { point, normal, distance }) = contact else {
         pair.touching = false;

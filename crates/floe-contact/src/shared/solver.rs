@@ -8,8 +8,9 @@ use super::body::bodies::Load;
 use super::body::math::rotation_log;
 use super::body::{BodySet, RigidBody};
 use super::broad_phase::{Aabb, BroadPhase};
-use super::geometry::{manifold_contacts, ManifoldScratch};
+use super::geometry::{image_of, manifold_contacts, ManifoldScratch};
 use super::hard::{resolve_impulses, HardSettings, ImpulsePoint, SolveReport};
+use super::math::periodic::Periodicity;
 use super::math::{AngularVector, Rotation, Vector, DIM};
 use super::soft::{soft_loads, Incidence, PairForce, SoftPair};
 use crate::material::{contact_time, ContactModel, MaterialTable, SpringDashpot};
@@ -111,6 +112,12 @@ pub struct ContactSolver {
     pub(super) records: Vec<ContactRecord>,
     pub(super) contact_loads: Vec<Load>,
     pub(super) last_solve: SolveReport,
+    /// The domain's periods (none by default): bodies meet across them as nearest images.
+    periodic: Periodicity,
+    /// Per body, [`enclosing_radius`] (for the image rule of [`ContactSolver::image_offset`]).
+    image_radius: Vec<f64>,
+    /// The body of every box of the last broad phase: the bodies', then their periodic images'.
+    box_body: Vec<u32>,
 }
 
 fn is_soft_shape(body: &RigidBody) -> bool {
@@ -123,6 +130,14 @@ fn bounding_radius(body: &RigidBody) -> f64 {
     if body.motion == super::body::Motion::Fixed {
         return 0.0;
     }
+    enclosing_radius(body)
+}
+
+/// Radius of a sphere about the centre of mass that holds the body whatever its rotation: the
+/// farthest corner of its bounding box at the present one (every point of the body lies in the
+/// box, and its distances from the centre of mass do not change as it turns); +∞ for a body
+/// without bounds (a half-space).
+fn enclosing_radius(body: &RigidBody) -> f64 {
     if let Some(r) = body.shape.ball_radius() {
         return r;
     }
@@ -201,7 +216,39 @@ impl ContactSolver {
             records: Vec::new(),
             contact_loads: vec![Load::default(); bodies.len()],
             last_solve: SolveReport::default(),
+            periodic: Periodicity::none(),
+            image_radius: bodies.bodies.iter().map(enclosing_radius).collect(),
+            box_body: Vec::new(),
         })
+    }
+
+    /// Lets bodies meet across the periodic boundaries of `periodic` (see
+    /// [`ContactSolver::image_offset`]).
+    pub fn set_periodicity(&mut self, periodic: Periodicity) {
+        self.periodic = periodic;
+    }
+
+    /// The shift of the image of body `b` that body `a` meets: along every periodic axis on
+    /// which both are shorter than half the period (enclosing radii under L/4, so that one image
+    /// of `b` at most can touch `a`, the one whose centre of mass is nearest `a`'s), to that
+    /// image; zero along the other axes, where a body as long as the period (a floor under a
+    /// periodic channel) meets the other where it is. Zero without periodic axes.
+    pub fn image_offset(&self, bodies: &[RigidBody], a: usize, b: usize) -> Vector {
+        let mut offset = Vector::zeros();
+        if !self.periodic.any() {
+            return offset;
+        }
+        let d = bodies[b].state.com - bodies[a].state.com;
+        let nearest = self.periodic.nearest(d);
+        let radius = |i: usize| self.image_radius.get(i).copied().unwrap_or_else(|| enclosing_radius(&bodies[i]));
+        for k in 0..DIM {
+            if let Some((_, period)) = self.periodic.axis(k) {
+                if radius(a).max(radius(b)) < 0.25 * period {
+                    offset[k] = nearest[k] - d[k];
+                }
+            }
+        }
+        offset
     }
 
     /// The materials.
@@ -272,21 +319,33 @@ impl ContactSolver {
     }
 
     /// Bounding boxes loosened by `margin(body)`, with unbounded ones (half-spaces) clipped to
-    /// the region the moving bodies can reach.
+    /// the region the moving bodies can reach; along periodic axes followed by the images that
+    /// [`ContactSolver::add_periodic_images`] adds (`box_body` maps every box to its body).
     fn fill_boxes(&mut self, bodies: &[RigidBody], margin: impl Fn(&RigidBody) -> f64) {
         self.boxes.clear();
-        let mut lo = Vector::repeat(f64::INFINITY);
-        let mut hi = Vector::repeat(f64::NEG_INFINITY);
         for b in bodies {
             let (mut mins, mut maxs) = b.shape.aabb(&b.origin(), &b.state.rotation);
             let m = margin(b);
             mins.add_scalar_mut(-m);
             maxs.add_scalar_mut(m);
-            if b.motion != super::body::Motion::Fixed {
-                lo = lo.inf(&mins);
-                hi = hi.sup(&maxs);
-            }
             self.boxes.push(Aabb::new(mins, maxs));
+        }
+        self.box_body.clear();
+        if self.periodic.any() {
+            if self.image_radius.len() != bodies.len() {
+                self.image_radius = bodies.iter().map(enclosing_radius).collect();
+            }
+            self.box_body.extend(0..bodies.len() as u32);
+            self.add_periodic_images();
+        }
+        let mut lo = Vector::repeat(f64::INFINITY);
+        let mut hi = Vector::repeat(f64::NEG_INFINITY);
+        for (i, bx) in self.boxes.iter().enumerate() {
+            let body = self.box_body.get(i).map_or(i, |&b| b as usize);
+            if bodies[body].motion != super::body::Motion::Fixed {
+                lo = lo.inf(&bx.mins);
+                hi = hi.sup(&bx.maxs);
+            }
         }
         let reach = (hi - lo).max() + 1.0;
         let (lo, hi) = (lo.add_scalar(-reach), hi.add_scalar(reach));
@@ -296,13 +355,83 @@ impl ContactSolver {
         }
     }
 
+    /// Appends, for every body shorter than half the period along some periodic axis (see
+    /// [`ContactSolver::image_offset`]), the images of its box that a pair meeting across the
+    /// boundary needs: along each such axis the shifts 0, the one that brings the box's centre
+    /// into the period `[lo, lo + L)`, and from there ±L when the box lies within the longest
+    /// such box's extent of the period's far end, combined over the axes. Two boxes of
+    /// centres in the period whose bodies touch through an image shifted by +L (−L) have the
+    /// one within that reach of `lo` (`lo + L`), so every such pair meets in some image pair.
+    fn add_periodic_images(&mut self) {
+        let n = self.boxes.len();
+        let mut axes: Vec<(usize, f64, f64, f64)> = Vec::new();
+        for k in 0..DIM {
+            if let Some((lo, period)) = self.periodic.axis(k) {
+                let short = |i: usize| self.image_radius[i] < 0.25 * period;
+                let span = (0..n).filter(|&i| short(i)).map(|i| self.boxes[i].maxs[k] - self.boxes[i].mins[k]).fold(0.0, f64::max);
+                axes.push((k, lo, period, span));
+            }
+        }
+        let mut shifts: Vec<Vector> = Vec::new();
+        for i in 0..n {
+            let bx = self.boxes[i];
+            shifts.clear();
+            shifts.push(Vector::zeros());
+            for &(k, lo, period, span) in &axes {
+                if self.image_radius[i] >= 0.25 * period || !bx.is_valid() {
+                    continue;
+                }
+                let centre = 0.5 * (bx.mins[k] + bx.maxs[k]);
+                let home = -period * ((centre - lo) / period).floor();
+                let mut along = vec![home];
+                if bx.mins[k] + home < lo + span {
+                    along.push(home + period);
+                }
+                if bx.maxs[k] + home > lo + period - span {
+                    along.push(home - period);
+                }
+                let count = shifts.len();
+                for s in along.into_iter().filter(|&s| s != 0.0) {
+                    for j in 0..count {
+                        let mut shifted = shifts[j];
+                        shifted[k] += s;
+                        shifts.push(shifted);
+                    }
+                }
+            }
+            for s in &shifts[1..] {
+                self.boxes.push(Aabb::new(bx.mins + s, bx.maxs + s));
+                self.box_body.push(i as u32);
+            }
+        }
+    }
+
+    /// The candidate pairs of bodies from the boxes of [`ContactSolver::fill_boxes`]: the
+    /// broad phase's pairs of boxes, mapped to their bodies (without a body's pair with its
+    /// own image), ascending and each once.
+    fn find_candidates(&mut self) {
+        self.broad.candidate_pairs(&self.boxes, &mut self.candidates);
+        if self.box_body.is_empty() {
+            return;
+        }
+        let body = &self.box_body;
+        self.candidates.retain_mut(|(a, b)| {
+            let (i, j) = (body[*a as usize], body[*b as usize]);
+            (*a, *b) = (i.min(j), i.max(j));
+            i != j
+        });
+        self.candidates.sort_unstable();
+        self.candidates.dedup();
+    }
+
     fn soft_list_is_stale(&self, bodies: &[RigidBody]) -> bool {
         if self.built_at.len() != bodies.len() {
             return true;
         }
         let half = 0.5 * self.skin;
         bodies.iter().zip(&self.built_at).any(|(b, (x, r))| {
-            let moved = (b.state.com - x).norm();
+            // (Wrapping round a periodic boundary is no move.)
+            let moved = self.periodic.nearest(b.state.com - x).norm();
             if b.shape.ball_radius().is_some() {
                 // A ball's bounds do not turn with it.
                 return moved > half;
@@ -316,7 +445,7 @@ impl ContactSolver {
     fn rebuild_soft_pairs(&mut self, bodies: &[RigidBody]) {
         let skin = self.skin;
         self.fill_boxes(bodies, |_| 0.5 * skin);
-        self.broad.candidate_pairs(&self.boxes, &mut self.candidates);
+        self.find_candidates();
         let old = std::mem::take(&mut self.soft_pairs);
         let mut old_iter = old.iter().peekable();
         for &(a, b) in &self.candidates {
@@ -326,7 +455,8 @@ impl ContactSolver {
             }
             if let (Some(ra), Some(rb)) = (ba.shape.ball_radius(), bb.shape.ball_radius()) {
                 let reach = ra + rb + skin;
-                if (ba.state.com - bb.state.com).norm_squared() > reach * reach {
+                let offset = self.image_offset(bodies, a as usize, b as usize);
+                if (ba.state.com - (bb.state.com + offset)).norm_squared() > reach * reach {
                     continue;
                 }
             }
@@ -360,6 +490,7 @@ impl ContactSolver {
             displacement: Vector::zeros(),
             touching: false,
             rolling_radius: 1.0 / (1.0 / rolling_radius(ba) + 1.0 / rolling_radius(bb)),
+            offset: self.image_offset(bodies, a as usize, b as usize),
         }
     }
 
@@ -372,6 +503,14 @@ impl ContactSolver {
         if stage == 0 {
             if self.soft_list_is_stale(bodies) {
                 self.rebuild_soft_pairs(bodies);
+            }
+            if self.periodic.any() {
+                // Bodies wrap round between steps, which changes the images their pairs meet.
+                let offsets: Vec<Vector> =
+                    self.soft_pairs.par_iter().map(|p| self.image_offset(bodies, p.a as usize, p.b as usize)).collect();
+                for (p, offset) in self.soft_pairs.iter_mut().zip(offsets) {
+                    p.offset = offset;
+                }
             }
             self.soft_average.clear();
             self.soft_average.resize(self.soft_pairs.len(), (0.0, Vector::zeros()));
@@ -439,8 +578,9 @@ impl ContactSolver {
         for r in &self.records[self.hard_records_from.min(self.records.len())..] {
             let force = r.normal * r.normal_force + r.tangential_force;
             let (a, b) = (r.a as usize, r.b as usize);
+            let com_b = bodies[b].state.com + self.image_offset(bodies, a, b);
             let ta: AngularVector = super::math::moment(&(r.point - bodies[a].state.com), &(-force));
-            let tb: AngularVector = super::math::moment(&(r.point - bodies[b].state.com), &force);
+            let tb: AngularVector = super::math::moment(&(r.point - com_b), &force);
             self.contact_loads[a].force -= force;
             self.contact_loads[a].torque += ta;
             self.contact_loads[b].force += force;
@@ -455,7 +595,7 @@ impl ContactSolver {
         };
         let margin = 1e-3 * bodies.iter().map(|b| b.shape.characteristic_size()).fold(f64::INFINITY, f64::min);
         self.fill_boxes(bodies, |b| sweep(b) + margin);
-        self.broad.candidate_pairs(&self.boxes, &mut self.candidates);
+        self.find_candidates();
         let view: &[RigidBody] = bodies;
         let hard: Vec<(u32, u32)> = self
             .candidates
@@ -471,20 +611,23 @@ impl ContactSolver {
             return;
         }
         let materials = &self.materials;
+        let this = &*self;
         let per_pair: Vec<Vec<ImpulsePoint>> = hard
             .par_iter()
             .map_init(
                 || (ManifoldScratch::default(), Vec::new()),
                 |(scratch, found), &(a, b)| {
-                    let (ba, bb) = (&view[a as usize], &view[b as usize]);
-                    let prediction = sweep(ba) + sweep(bb) + margin;
+                    let offset = this.image_offset(view, a as usize, b as usize);
+                    let ba = &view[a as usize];
+                    let bb = image_of(&view[b as usize], offset);
+                    let prediction = sweep(ba) + sweep(&bb) + margin;
                     found.clear();
-                    manifold_contacts(ba, bb, prediction, scratch, found);
+                    manifold_contacts(ba, &bb, prediction, scratch, found);
                     let pair = materials.pair(ba.material, bb.material);
                     let size = ba.shape.characteristic_size().min(bb.shape.characteristic_size());
                     found
                         .iter()
-                        .map(|c| ImpulsePoint::new(a, b, *c, pair.restitution, pair.friction, size))
+                        .map(|c| ImpulsePoint::new(a, b, *c, pair.restitution, pair.friction, size).across(offset))
                         .collect()
                 },
             )
@@ -515,7 +658,7 @@ impl ContactSolver {
     /// smaller one's size, as `(a, b, overlap / size)`; `None` when nothing overlaps.
     pub fn deepest_overlap(&mut self, bodies: &[RigidBody]) -> Option<(u32, u32, f64)> {
         self.fill_boxes(bodies, |_| 0.0);
-        self.broad.candidate_pairs(&self.boxes, &mut self.candidates);
+        self.find_candidates();
         let mut scratch = ManifoldScratch::default();
         let mut found = Vec::new();
         let mut worst: Option<(u32, u32, f64)> = None;
@@ -525,7 +668,8 @@ impl ContactSolver {
                 continue;
             }
             found.clear();
-            manifold_contacts(ba, bb, 0.0, &mut scratch, &mut found);
+            let image = image_of(bb, self.image_offset(bodies, a as usize, b as usize));
+            manifold_contacts(ba, &image, 0.0, &mut scratch, &mut found);
             let size = ba.shape.characteristic_size().min(bb.shape.characteristic_size());
             for c in &found {
                 let rel = -c.distance / size;
@@ -560,5 +704,88 @@ impl ContactSolver {
     /// Whether soft contacts can occur in this scene.
     pub fn has_soft(&self) -> bool {
         self.soft_possible
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::super::body::{BodyShape, Motion, Shape};
+    use super::*;
+    use crate::material::Material;
+    use crate::test_rng::Lcg;
+    use std::sync::Arc;
+
+    fn body(shape: Shape, at: Vector, motion: Motion) -> RigidBody {
+        let shape = Arc::new(BodyShape::new(shape).unwrap());
+        let density = (motion != Motion::Fixed).then_some(1000.0);
+        RigidBody::new(shape, at, Rotation::identity(), density, None, motion).unwrap()
+    }
+
+    /// The broad phase with periodic images finds every pair of bodies whose boxes meet at the
+    /// image of [`ContactSolver::image_offset`] (the oracle: all pairs, one by one): 300 balls
+    /// and boxes of sizes 0.01–0.3 m (some longer than half the 1 m period), free ones wrapped
+    /// into the period, fixed ones anywhere in −0.5–1.5 m, a fixed bar longer than the period
+    /// and a floor, with every axis but the vertical one periodic.
+    #[test]
+    fn broad_phase_finds_every_pair_meeting_across_the_periodic_boundaries() {
+        let mut rng = Lcg(7);
+        let mut bodies = Vec::new();
+        let mut axes = [None; DIM];
+        for axis in axes.iter_mut().take(DIM - 1) {
+            *axis = Some((0.0, 1.0));
+        }
+        let periodic = Periodicity::new(axes).unwrap();
+        for i in 0..300 {
+            let fixed = i % 10 == 0;
+            let mut at = Vector::zeros();
+            for k in 0..DIM {
+                at[k] = if fixed { -0.5 + 2.0 * rng.uniform() } else { rng.uniform() };
+            }
+            let size = 0.01 + 0.29 * rng.uniform().powi(3);
+            let shape = if i % 2 == 0 {
+                Shape::Ball { radius: 0.5 * size }
+            } else {
+                Shape::Cuboid { half_extents: Vector::from_fn(|_, _| 0.5 * size * (0.5 + rng.uniform())) }
+            };
+            let motion = if fixed { Motion::Fixed } else { Motion::Dynamic };
+            bodies.push(body(shape, if fixed { at } else { periodic.wrap(&at) }, motion));
+        }
+        let mut bar = Vector::repeat(0.05);
+        bar[0] = 0.8;
+        bodies.push(body(Shape::Cuboid { half_extents: bar }, Vector::repeat(0.5), Motion::Fixed));
+        bodies.push(body(Shape::HalfSpace { normal: Vector::from_fn(|k, _| (k == DIM - 1) as u8 as f64) }, Vector::zeros(), Motion::Fixed));
+        let mut set = BodySet::new(Vector::zeros());
+        for b in bodies {
+            set.push(b);
+        }
+        let mut materials = MaterialTable::default();
+        materials.add(Material::default()).unwrap();
+        let mut solver = ContactSolver::new(materials, ContactSettings::default(), &set).unwrap();
+        solver.set_periodicity(periodic);
+        let bodies = &set.bodies;
+        solver.fill_boxes(bodies, |_| 0.0);
+        solver.find_candidates();
+        let found: std::collections::HashSet<(u32, u32)> = solver.candidates.iter().copied().collect();
+        assert_eq!(found.len(), solver.candidates.len(), "a pair is listed twice");
+        let (mut expected, mut across) = (0, 0);
+        for i in 0..bodies.len() {
+            for j in i + 1..bodies.len() {
+                if bodies[i].motion == Motion::Fixed && bodies[j].motion == Motion::Fixed {
+                    continue;
+                }
+                let offset = solver.image_offset(bodies, i, j);
+                let aabb = |b: &RigidBody, shift: Vector| {
+                    let (lo, hi) = b.shape.aabb(&b.origin(), &b.state.rotation);
+                    Aabb::new(lo + shift, hi + shift)
+                };
+                if aabb(&bodies[i], Vector::zeros()).intersects(&aabb(&bodies[j], offset)) {
+                    expected += 1;
+                    across += (offset != Vector::zeros()) as usize;
+                    assert!(found.contains(&(i as u32, j as u32)), "pair {i} {j} (offset {offset:?}) missed");
+                }
+            }
+        }
+        println!("{expected} pairs, {across} across");
+        assert!(across > 10 && expected > 100, "{expected} pairs, {across} across a boundary: too few to test");
     }
 }

@@ -137,54 +137,9 @@ impl BodyCoupling {
         &self.step_hydraulic
     }
 
-    /// Wraps every free and constant-velocity body whose centre of mass left the period back
-    /// into it (a body on a prescribed trajectory keeps its trajectory's position: every
-    /// distance is to nearest images, so it acts the same); true when some body moved.
+    /// Wraps the bodies that left the period back into it ([`BodySet::wrap_into`]); true when
+    /// some body moved.
     pub fn wrap_bodies(&mut self, periodic: &Periodicity) -> bool {
-        let mut moved = false;
-        for body in &mut self.bodies.bodies {
-            if matches!(body.motion, Motion::Dynamic | Motion::Kinematic { .. }) {
-                let wrapped = periodic.wrap(&body.state.com);
-                if wrapped != body.state.com {
-                    body.state.com = wrapped;
-                    moved = true;
-                }
-            }
-        }
-        moved
-    }
-
-    /// Two bodies with volumes that are close only across a periodic boundary (their bounding
-    /// boxes' diagonals, about the nearest images of their centres, overlap), if any: the
-    /// contact solver does not see across periodic boundaries yet, so such a pair is refused
-    /// rather than let through each other.
-    pub fn pair_across_period(&self, periodic: &Periodicity) -> Option<(usize, usize)> {
-        if !periodic.any() {
-            return None;
-        }
-        let reach: Vec<Option<f64>> = self
-            .bodies
-            .bodies
-            .iter()
-            .map(|b| {
-                b.shape.unit_mass_properties().map(|_| {
-                    let (lo, hi) = b.shape.aabb(&b.origin(), &b.state.rotation);
-                    (hi - lo).norm()
-                })
-            })
-            .collect();
-        let bodies = &self.bodies.bodies;
-        for i in 0..bodies.len() {
-            let Some(ri) = reach[i] else { continue };
-            for j in i + 1..bodies.len() {
-                let Some(rj) = reach[j] else { continue };
-                let d = bodies[j].state.com - bodies[i].state.com;
-                let near = periodic.nearest(d);
-                if near != d && near.norm() < ri + rj {
-                    return Some((i, j));
-                }
-            }
-        }
-        None
+        self.bodies.wrap_into(periodic)
     }
 }

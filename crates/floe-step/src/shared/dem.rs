@@ -6,6 +6,7 @@ use crate::error::{FailureKind, StepError};
 use super::body::bodies::Load;
 use super::body::BodySet;
 use super::contact::{ContactRecord, ContactSettings, ContactSolver};
+use super::math::periodic::Periodicity;
 use floe_contact::MaterialTable;
 
 /// Stage coefficients `(a, b, c)`: `U ← a·Uⁿ + b·(U + Δt L(U))`, standing for time `tⁿ + c Δt`.
@@ -37,6 +38,8 @@ pub struct DemSimulation {
     pub(crate) impulses: Vec<super::body::math::Vector>,
     pub(crate) peak_overlap: f64,
     pool: std::sync::Arc<rayon::ThreadPool>,
+    /// The domain's periods (none unless [`DemSimulation::set_periodicity`] gave some).
+    periodic: Periodicity,
 }
 
 impl DemSimulation {
@@ -68,7 +71,22 @@ impl DemSimulation {
             impulses: vec![super::body::math::Vector::zeros(); n],
             peak_overlap: 0.0,
             pool: std::sync::Arc::new(pool),
+            periodic: Periodicity::none(),
         })
+    }
+
+    /// Makes the scene periodic along the axes of `periodic`: the bodies wrap round into the
+    /// period between steps (they are wrapped into it now) and meet each other's nearest
+    /// images across its boundaries ([`ContactSolver::image_offset`]).
+    pub fn set_periodicity(&mut self, periodic: Periodicity) {
+        self.periodic = periodic;
+        self.contacts.set_periodicity(periodic);
+        self.bodies.wrap_into(&periodic);
+    }
+
+    /// The domain's periods.
+    pub fn periodicity(&self) -> &Periodicity {
+        &self.periodic
     }
 
     /// Simulated time, s.
@@ -161,6 +179,7 @@ impl DemSimulation {
             let size = bodies[r.a as usize].shape.characteristic_size().min(bodies[r.b as usize].shape.characteristic_size());
             self.peak_overlap = self.peak_overlap.max(r.overlap / size);
         }
+        self.bodies.wrap_into(&self.periodic);
         self.time += dt;
         self.steps += 1;
         self.last_dt = dt;

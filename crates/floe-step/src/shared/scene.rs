@@ -238,7 +238,8 @@ impl SceneBuilder {
                 for body in &mut bodies.bodies {
                     body.state.com = periodic.wrap(&body.state.com);
                 }
-                let contacts = ContactSolver::new(materials, settings, &bodies)?;
+                let mut contacts = ContactSolver::new(materials, settings, &bodies)?;
+                contacts.set_periodicity(periodic);
                 Some(self.add_body_elements(bodies, contacts)?)
             }
             None => None,
@@ -266,12 +267,6 @@ impl SceneBuilder {
         }
         for x in &mut self.particles.position {
             *x = periodic.wrap(x);
-        }
-        if let Some((i, j)) = coupling.as_ref().and_then(|c| c.pair_across_period(&periodic)) {
-            return Err(format!(
-                "bodies {i} and {j} are within reach of each other across a periodic boundary, where contacts are \
-                 not detected yet: keep bodies that may touch away from the periodic boundaries"
-            ));
         }
         let mut sim = Simulation::new(
             self.config,

@@ -505,18 +505,6 @@ impl Simulation {
         if let Some(error) = non_finite_body(&c.bodies, self.step, self.time) {
             return Err(error);
         }
-        if let Some((i, j)) = c.pair_across_period(&self.solver.periodic) {
-            return Err(StepError {
-                kind: FailureKind::BodiesAcrossPeriod,
-                particle: i as u32,
-                step: self.step,
-                time: self.time,
-                detail: format!(
-                    "bodies {i} and {j} are within reach of each other only across a periodic boundary, where \
-                     contacts are not detected yet (keep bodies that may touch away from the periodic boundaries)"
-                ),
-            });
-        }
         c.place(&mut self.elements);
         Ok(())
     }

@@ -3,7 +3,7 @@
 //! wrapped back into the period. An open axis has `1/L = 0` and is left alone, so an
 //! open scene computes bit for bit what it computed without this module.
 
-use super::math::{Vector, DIM};
+use super::{Vector, DIM};
 
 /// The periods of a domain, axis by axis (none, some or all axes).
 #[derive(Clone, Copy, Debug, PartialEq)]
