@@ -192,6 +192,38 @@ def test_bodies_collide_across_the_periodic_boundary_as_inside_the_period():
     assert difference < 1e-9
 
 
+@pytest.mark.parametrize("model", ["hard", "soft"])
+def test_a_body_scene_wraps_round_and_its_bodies_collide_across_the_boundary(model):
+    """A DEM scene periodic in x (1 m), no gravity: a ball at 1 m/s meets an equal one at rest
+    across the boundary; after (thesis 6.1) u_a' = u(1−ε)/2, u_b' = u(1+ε)/2 (ε = 0.6), within
+    1e-6 for the hard impulse and 1% for the soft spring–dashpot (whose ε is exact for the
+    linear model, 4.45, but a contact of finite duration), and both stay in the period."""
+    eps, radius = 0.6, 0.05
+    scene = floe.BodyScene(2, gravity=[0.0, 0.0], periodic={"x": (0.0, 1.0)})
+    material = scene.add_material(restitution=eps, friction=0.0, model=model, stiffness=1e5)
+    a = scene.add_ball(radius, [0.9, 0.3], density=1000.0, material=material, velocity=[1.0, 0.0])
+    b = scene.add_ball(radius, [0.08, 0.3], density=1000.0, material=material)
+    sim = scene.build()
+    assert sim.periodic == [(0.0, 1.0), None]
+    sim.run(0.5)
+    u, x = sim.velocities, sim.positions
+    tolerance = 1e-6 if model == "hard" else 1e-2
+    print(f"\n{model}: u_a {u[a]}, u_b {u[b]}, x {x[:, 0]}")
+    assert abs(u[a][0] - (1 - eps) / 2) < tolerance and abs(u[b][0] - (1 + eps) / 2) < tolerance
+    assert np.abs(u[:, 1]).max() < 1e-12
+    assert np.all((x[:, 0] >= 0.0) & (x[:, 0] < 1.0))
+    assert x[b][0] > 0.08 + 0.3  # it was pushed on from its place
+
+
+def test_body_scene_periodic_settings_are_checked():
+    with pytest.raises(ValueError, match="unknown axis 'y'"):
+        floe.BodyScene(2, periodic={"y": (0.0, 1.0)})
+    with pytest.raises(ValueError, match="hi > lo"):
+        floe.BodyScene(3, periodic={"z": (1.0, 1.0)})
+    with pytest.raises(ValueError, match="periodic must map axes"):
+        floe.BodyScene(2, periodic=(0.0, 1.0))
+
+
 def test_a_periodic_scene_round_trips_through_a_scene_file(tmp_path):
     scene = floe.Scene(2, 0.02, periodic={"x": (0.0, 0.4)})
     scene.add_polyline_wall([[0.0, 0.0], [0.4, 0.0]])

@@ -184,7 +184,7 @@ def test_nested_and_failed_calls_are_not_recorded():
 BODY_OPTIONS = dict(
     gravity=[0.0, 0.0, -9.8], dt=2e-4, threads=1, restitution_threshold=0.01, max_iterations=40,
     tolerance=1e-5, correction_fraction=0.7, slop=2e-3, max_correction=0.1,
-    correction_iterations=8, skin=0.25, steps_per_contact=40.0,
+    correction_iterations=8, skin=0.25, steps_per_contact=40.0, periodic={"y": (-1.0, 1.0)},
 )
 
 
@@ -219,6 +219,7 @@ def test_every_body_option_and_builder_call_round_trips(tmp_path):
     copy = round_trip(scene, tmp_path, floe.BodyScene)
     assert copy.settings == scene.settings and copy._body_data() == scene._body_data()
     assert (copy.gravity, copy.dt, copy.threads) == (scene.gravity, scene.dt, scene.threads)
+    assert copy.periodic == scene.periodic == [None, (-1.0, 1.0), None]
 
 
 def test_a_body_scene_from_a_file_steps_bit_identically(tmp_path):

@@ -49,7 +49,7 @@ import numbers
 import numpy as np
 
 from floe import _core
-from floe._checks import choice, count, mesh_arguments, point, positive, real, rows
+from floe._checks import choice, count, mesh_arguments, periodic_axes, point, positive, real, rows
 from floe.checkpoint import CheckpointMixin
 from floe.scenefile import SceneFileMixin, recorded
 from floe.simulation import run_with_outputs
@@ -524,6 +524,12 @@ class BodyScene(BodyBuilder, SceneFileMixin):
     dt : time step cap [s]; default automatic (1% of the smallest moving body's size per
         fastest speed, or per √(g·size) at rest); soft contacts cap it at t_c / 50 in any case.
     threads : worker threads, 0 for one per core.
+    periodic : axes along which the scene wraps round, as ``{axis: (lo, hi)}`` with the axis
+        named (``"x"``, ``"z"`` in 2D; ``"x"``, ``"y"``, ``"z"`` in 3D) or numbered, e.g.
+        ``{"x": (0.0, 2.0)}``. Free bodies leaving at one end come back at the other (their
+        centres of mass are kept in the period), and bodies touch each other's nearest images
+        across the boundary: a body shorter than half the period meets the nearest image of
+        another, one as long as the period (a floor) meets the others where they are.
     restitution_threshold, max_iterations, tolerance, correction_fraction, slop, max_correction,
     correction_iterations, skin, steps_per_contact : contact-solver settings; None keeps the
     solver's default:
@@ -533,7 +539,7 @@ class BodyScene(BodyBuilder, SceneFileMixin):
 
     @recorded
     def __init__(self, dim: int, gravity=None, dt: float | None = None, threads: int = 0, *,
-                 restitution_threshold: float | None = None, max_iterations: int | None = None,
+                 periodic=None, restitution_threshold: float | None = None, max_iterations: int | None = None,
                  tolerance: float | None = None, correction_fraction: float | None = None,
                  slop: float | None = None, max_correction: float | None = None,
                  correction_iterations: int | None = None,
@@ -544,6 +550,7 @@ class BodyScene(BodyBuilder, SceneFileMixin):
         self.gravity = point("gravity", gravity, self.dim)
         self.dt = None if dt is None else positive("dt", dt)
         self.threads = count("threads", threads)
+        self.periodic = None if periodic is None else periodic_axes(periodic, self.dim)
 
         def opt(check, name, value, *args):
             return None if value is None else check(name, value, *args)
@@ -584,7 +591,8 @@ class BodyScene(BodyBuilder, SceneFileMixin):
             raise ValueError("the scene has no bodies")
         materials, pairs, bodies = self._body_data()
         cls = _core.BodySimulation2D if self.dim == 2 else _core.BodySimulation3D
-        core = cls(self.gravity, materials, pairs, bodies, dict(self.settings), self.dt, self.threads)
+        core = cls(self.gravity, materials, pairs, bodies, dict(self.settings), self.dt, self.threads,
+                   self.periodic)
         worst = core.deepest_overlap()
         if worst is not None and worst[2] > max_overlap:
             a, b, depth = worst
@@ -661,6 +669,11 @@ class BodySimulation(CheckpointMixin):
     contact_torques = property(lambda self: self._core.contact_torques,
                                doc="Contact torque about every centre of mass, last-step average: "
                                    "(n,) in 2D, (n, 3) in 3D [N·m].")
+
+    @property
+    def periodic(self) -> list:
+        """Per axis, the periodic range ``(lo, hi)`` or None."""
+        return self._core.periodic
 
     @property
     def contacts(self) -> dict[str, np.ndarray]:

@@ -290,6 +290,7 @@ macro_rules! body_bindings {
             use super::{guarded, len, material_table, stepping, BodySpec, MaterialSpec, PairSpec, SettingsSpec};
             use crate::convert::to_array2;
             use crate::run::run_detached;
+            use floe_step::$d::body::math::periodic::Periodicity;
             use floe_step::$d::body::math::{angular_components, AngularVector, Rotation, Vector, ANGULAR_DIM, DIM};
             use floe_step::$d::body::bodies::Load;
             use floe_step::$d::body::{BodySet, BodyShape, BodyState, Locks, Motion, RigidBody, Trajectory};
@@ -642,7 +643,7 @@ macro_rules! body_bindings {
                 /// Builds the simulation from checked plain data (see `floe.bodies`).
                 #[new]
                 #[allow(clippy::too_many_arguments)]
-                #[pyo3(signature = (gravity, materials, pairs, bodies, settings, dt, threads))]
+                #[pyo3(signature = (gravity, materials, pairs, bodies, settings, dt, threads, periodic = None))]
                 fn new(
                     py: Python<'_>,
                     gravity: Vec<f64>,
@@ -652,12 +653,19 @@ macro_rules! body_bindings {
                     settings: SettingsSpec,
                     dt: Option<f64>,
                     threads: usize,
+                    periodic: Option<Vec<Option<(f64, f64)>>>,
                 ) -> PyResult<Self> {
+                    let periodic =
+                        Periodicity::new(crate::convert::periodic_ranges::<DIM>(periodic)?).map_err(PyValueError::new_err)?;
                     let built = py.detach(|| -> Result<DemSimulation, String> {
                         let table = material_table(&materials, &pairs)?;
                         let set = body_set(&gravity, &bodies)?;
                         let s = contact_settings(&settings);
-                        guarded("setting up the contacts", || DemSimulation::new(set, table, s, dt, threads))
+                        guarded("setting up the contacts", || {
+                            let mut sim = DemSimulation::new(set, table, s, dt, threads)?;
+                            sim.set_periodicity(periodic);
+                            Ok(sim)
+                        })
                     });
                     built.map(|inner| Self { inner }).map_err(PyValueError::new_err)
                 }
@@ -666,6 +674,11 @@ macro_rules! body_bindings {
                 #[getter]
                 fn dim(&self) -> usize {
                     DIM
+                }
+                /// Per axis, the periodic range (lo, hi) or None.
+                #[getter]
+                fn periodic(&self) -> Vec<Option<(f64, f64)>> {
+                    self.inner.periodicity().ranges().to_vec()
                 }
                 /// Number of bodies.
                 #[getter]

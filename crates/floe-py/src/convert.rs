@@ -42,3 +42,16 @@ pub fn point(name: &str, v: &[f64], dim: usize) -> PyResult<()> {
     }
     Ok(())
 }
+
+/// The periodic axes as Python hands them over (None: none; else one entry per axis, None or
+/// `(lo, hi)`) as the `D` ranges `Periodicity::new` takes, or ValueError naming a wrong count.
+pub fn periodic_ranges<const D: usize>(periodic: Option<Vec<Option<(f64, f64)>>>) -> PyResult<[Option<(f64, f64)>; D]> {
+    match periodic {
+        None => Ok([None; D]),
+        Some(axes) if axes.len() == D => Ok(std::array::from_fn(|i| axes[i])),
+        Some(axes) => Err(PyValueError::new_err(format!(
+            "periodic must give {D} axes (None or (lo, hi) each), got {}",
+            axes.len()
+        ))),
+    }
+}

@@ -80,19 +80,8 @@ macro_rules! dimension_bindings {
                     gamma_floor: f64,
                     periodic: Option<Vec<Option<(f64, f64)>>>,
                 ) -> PyResult<()> {
-                    let periodic = match periodic {
-                        None => Periodicity::none(),
-                        Some(axes) => {
-                            if axes.len() != DIM {
-                                return Err(PyValueError::new_err(format!(
-                                    "periodic must give {DIM} axes (None or (lo, hi) each), got {}",
-                                    axes.len()
-                                )));
-                            }
-                            let axes: [Option<(f64, f64)>; DIM] = std::array::from_fn(|i| axes[i]);
-                            Periodicity::new(axes).map_err(PyValueError::new_err)?
-                        }
-                    };
+                    let periodic = Periodicity::new(crate::convert::periodic_ranges::<DIM>(periodic)?)
+                        .map_err(PyValueError::new_err)?;
                     let gravity = vector("gravity", &gravity)?;
                     let domain = match domain {
                         Some((lo, hi)) => Some((vector("domain lower", &lo)?, vector("domain upper", &hi)?)),
