@@ -74,20 +74,20 @@ def test_fixed_body_in_still_water_feels_the_buoyancy_2d(shape):
 
 
 @pytest.mark.slow
-@pytest.mark.parametrize("shape", ["box", "sphere"])
-def test_fixed_body_in_still_water_feels_the_buoyancy_3d(shape):
-    """3D at H/16 (a 0.5 m cube of water), 0.6 s, averaged over the second half: vertical force
-    = ρ0 g V within 0.5% for the cube (issue 3's bound; measured 1.0021) and 1% for the sphere
-    of radius 3.2 Δx (issue 5's; measured 0.9936: issue 3's 0.5% is not reached), horizontal
-    force and torque about the centre under 1% of ρ0 g V (times the size for the torque;
-    measured 0.44% and 0.02% for the sphere, whose element layout is not symmetric)."""
-    sim, body, centre, volume, size = tank_with_fixed_body(3, shape, 16, depth=0.5)
+@pytest.mark.parametrize("shape, n_depth", [("box", 16), ("sphere", 24)])
+def test_fixed_body_in_still_water_feels_the_buoyancy_3d(shape, n_depth):
+    """3D (a 0.5 m cube of water), 0.6 s, averaged over the second half: vertical force =
+    ρ0 g V within 0.5% (issue 3's bound; measured 1.0021 for the cube at H/16, 1.0022 for the
+    sphere of radius 0.1 m at H/24, where it is 4.8 Δx; at H/16, 3.2 Δx, it reads 0.9936),
+    horizontal force and torque about the centre under 1% of ρ0 g V (times the size for the
+    torque; measured 0.18% horizontal for the sphere, whose element layout is not symmetric)."""
+    sim, body, centre, volume, size = tank_with_fixed_body(3, shape, n_depth, depth=0.5)
     buoyancy = RHO * G * volume
     force, torque = late_mean_load(sim, body, 0.6)
-    print(f"3D {shape}, H/16: Fz / (ρ g V) = {force[2] / buoyancy:.4f}, "
+    print(f"3D {shape}, H/{n_depth}: Fz / (ρ g V) = {force[2] / buoyancy:.4f}, "
           f"|F_h| / (ρ g V) = {np.abs(force[:2]).max() / buoyancy:.1e}, "
           f"|τ| / (ρ g V size) = {np.abs(torque).max() / (buoyancy * size):.1e}")
-    assert abs(force[2] / buoyancy - 1.0) < (0.005 if shape == "box" else 0.01)
+    assert abs(force[2] / buoyancy - 1.0) < 0.005
     assert np.abs(force[:2]).max() < 0.01 * buoyancy
     assert np.abs(torque).max() < 0.01 * buoyancy * size
 

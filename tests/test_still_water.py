@@ -63,17 +63,18 @@ def check_still(s, max_speed):
 
 
 @pytest.mark.slow
-def test_still_tank_2d_two_resolutions():
-    """1 m of water in a 1 m wide tank at H/20 and H/40, 10 s after the relaxation. Issue
-    bounds: largest speed under 0.3% of √(gH) and falling with resolution; free surface flat
-    within 0.1 Δx including at the walls; bottom pressure and wall force within 0.5%; bottom
-    row mass within 0.5%. Measured: speed 0.046% (H/20), 0.028% (H/40); surface 0.05 Δx;
-    bottom mass 0.004%. (At H/80 a mode grows after 3 s from the fourth column off a side wall,
-    low in the tank, so that resolution is not in the suite: see the README.)"""
-    runs = [still_tank(2, 1.0, n, 10.0) for n in (20, 40)]
+def test_still_tank_2d_three_resolutions():
+    """1 m of water in a 1 m wide tank at H/20, H/30 and H/40, 10 s after the relaxation.
+    Issue bounds: largest speed under 0.3% of √(gH) and falling with resolution; free surface
+    flat within 0.1 Δx including at the walls; bottom pressure and wall force within 0.5%;
+    bottom row mass within 0.5%. Measured: speed 0.046% (H/20), 0.036% (H/30), 0.028% (H/40);
+    surface 0.05 Δx; bottom mass 0.004%. (At H/80 a mode grows after 3 s from the fourth column
+    off a side wall, low in the tank, so that resolution is not in the suite: see the README.)"""
+    runs = [still_tank(2, 1.0, n, 10.0) for n in (20, 30, 40)]
     for s in runs:
         check_still(s, max_speed=3e-3)
-    assert runs[1]["max_speed"] < runs[0]["max_speed"]
+    speeds = [s["max_speed"] for s in runs]
+    assert speeds[2] < speeds[1] < speeds[0]
 
 
 @pytest.mark.slow
