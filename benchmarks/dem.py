@@ -1,6 +1,8 @@
 """DEM throughput: grain-steps and contacts per wall second for
 - a dense 3D pile of 27³ = 19,683 soft spheres (R = 1 cm, touching on a cubic lattice, μ_f = tan 40°,
   tangential history on),
+- the same 3D pile periodic in x and y over its width (an endless layer: the grains at its sides
+  touch the images of those at the other side, found through the broad phase's periodic images),
 - a dense 2D pile of 141² = 19,881 soft discs, likewise,
 - 10³ = 1000 boxes with hard contacts (ε = 0.5, μ_f = 0.3) piling onto a floor (after 40× the
   settling steps, 0.85 s, so that most are in contact),
@@ -21,9 +23,10 @@ import floe
 from floe import granular
 
 
-def sphere_pile(dim, threads):
+def sphere_pile(dim, threads, periodic=False):
     counts = (27, 27, 27) if dim == 3 else (141, 141)
-    scene = granular.column_scene(dim, counts, 0.01, 0.02, 2500.0, 40.0, jitter=0.0, threads=threads)
+    scene = granular.column_scene(dim, counts, 0.01, 0.02, 2500.0, 40.0, jitter=0.0, threads=threads,
+                                  periodic=periodic)
     return scene.build()
 
 
@@ -66,10 +69,11 @@ def main() -> None:
     parser.add_argument("--settle", type=int, default=100)
     parser.add_argument("--threads", default="1,2")
     parser.add_argument("--json", default=None)
-    parser.add_argument("--cases", default="spheres,discs,boxes", help="comma-separated subset")
+    parser.add_argument("--cases", default="spheres,periodic,discs,boxes", help="comma-separated subset")
     args = parser.parse_args()
     cases = {
         "spheres": ("3d sphere pile 19683 (soft)", lambda t: sphere_pile(3, t), 1),
+        "periodic": ("3d periodic layer 19683 (soft)", lambda t: sphere_pile(3, t, periodic=True), 1),
         "discs": ("2d disc pile 19881 (soft)", lambda t: sphere_pile(2, t), 1),
         "boxes": ("3d boxes 1000 (hard)", box_pile, 40),
     }

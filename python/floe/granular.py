@@ -51,10 +51,13 @@ def stiffness_for_overlap(mass: float, impact_speed: float, overlap: float) -> f
 
 def column_scene(dim: int, counts, radius: float, pitch: float, density: float, friction_angle: float,
                  restitution: float = 0.8, stiffness: float = 1e5, jitter: float = 0.05,
-                 threads: int = 0, seed: int = 1) -> BodyScene:
+                 threads: int = 0, seed: int = 1, periodic: bool = False) -> BodyScene:
     """A column of ``counts`` soft balls (discs in 2D) of ``radius`` and ``density`` on a lattice of
-    ``pitch``, on a floor at height 0 (body 0); μ_f = tan(friction_angle°)."""
-    scene = BodyScene(dim, threads=threads)
+    ``pitch``, on a floor at height 0 (body 0); μ_f = tan(friction_angle°). ``periodic=True``
+    makes the horizontal axes periodic over exactly the lattice's width (``counts[k]·pitch``,
+    centred on 0), so that the column is one cell of an endless layer."""
+    spans = {k: (-0.5 * n * pitch, 0.5 * n * pitch) for k, n in enumerate(counts[:-1])} if periodic else None
+    scene = BodyScene(dim, threads=threads, periodic=spans)
     scene.add_material(restitution=restitution, friction=math.tan(math.radians(friction_angle)),
                        stiffness=stiffness, model="soft")
     up = np.zeros(dim)

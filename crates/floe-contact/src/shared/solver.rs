@@ -118,6 +118,9 @@ pub struct ContactSolver {
     image_radius: Vec<f64>,
     /// The body of every box of the last broad phase: the bodies', then their periodic images'.
     box_body: Vec<u32>,
+    /// Whether the soft pairs' image shifts must be found again at the next step (some body
+    /// wrapped round, or the pairs were rebuilt; see [`ContactSolver::bodies_wrapped`]).
+    pub(super) images_stale: bool,
 }
 
 fn is_soft_shape(body: &RigidBody) -> bool {
@@ -219,13 +222,23 @@ impl ContactSolver {
             periodic: Periodicity::none(),
             image_radius: bodies.bodies.iter().map(enclosing_radius).collect(),
             box_body: Vec::new(),
+            images_stale: true,
         })
+    }
+
+    /// Tells the solver that some body wrapped round a periodic boundary since the last step,
+    /// so that the soft pairs find the images they meet again. Only a wrap changes the image
+    /// of a pair within the pair list's reach (its two bodies are far closer than half the
+    /// period), so the shifts are not searched for at every step.
+    pub fn bodies_wrapped(&mut self) {
+        self.images_stale = true;
     }
 
     /// Lets bodies meet across the periodic boundaries of `periodic` (see
     /// [`ContactSolver::image_offset`]).
     pub fn set_periodicity(&mut self, periodic: Periodicity) {
         self.periodic = periodic;
+        self.images_stale = true;
     }
 
     /// The shift of the image of body `b` that body `a` meets: along every periodic axis on
@@ -470,6 +483,8 @@ impl ContactSolver {
                 None => fresh,
             });
         }
+        // Kept pairs carry the shifts of the last build.
+        self.images_stale = true;
         self.incidence.build(&self.soft_pairs, bodies.len());
         self.built_at.clear();
         self.built_at.extend(bodies.iter().map(|b| (b.state.com, b.state.rotation)));
@@ -504,13 +519,13 @@ impl ContactSolver {
             if self.soft_list_is_stale(bodies) {
                 self.rebuild_soft_pairs(bodies);
             }
-            if self.periodic.any() {
-                // Bodies wrap round between steps, which changes the images their pairs meet.
+            if self.periodic.any() && self.images_stale {
                 let offsets: Vec<Vector> =
                     self.soft_pairs.par_iter().map(|p| self.image_offset(bodies, p.a as usize, p.b as usize)).collect();
                 for (p, offset) in self.soft_pairs.iter_mut().zip(offsets) {
                     p.offset = offset;
                 }
+                self.images_stale = false;
             }
             self.soft_average.clear();
             self.soft_average.resize(self.soft_pairs.len(), (0.0, Vector::zeros()));

@@ -76,6 +76,7 @@ impl ContactSolver {
             })
             .collect();
         self.incidence.build(&self.soft_pairs, bodies.len());
+        self.images_stale = true;
         self.built_at = state.built_at;
         self.hard_points = state.hard;
         self.contact_loads = state.loads;

@@ -140,6 +140,10 @@ impl BodyCoupling {
     /// Wraps the bodies that left the period back into it ([`BodySet::wrap_into`]); true when
     /// some body moved.
     pub fn wrap_bodies(&mut self, periodic: &Periodicity) -> bool {
-        self.bodies.wrap_into(periodic)
+        let moved = self.bodies.wrap_into(periodic);
+        if moved {
+            self.contacts.bodies_wrapped();
+        }
+        moved
     }
 }

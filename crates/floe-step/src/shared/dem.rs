@@ -82,6 +82,7 @@ impl DemSimulation {
         self.periodic = periodic;
         self.contacts.set_periodicity(periodic);
         self.bodies.wrap_into(&periodic);
+        self.contacts.bodies_wrapped();
     }
 
     /// The domain's periods.
@@ -179,7 +180,9 @@ impl DemSimulation {
             let size = bodies[r.a as usize].shape.characteristic_size().min(bodies[r.b as usize].shape.characteristic_size());
             self.peak_overlap = self.peak_overlap.max(r.overlap / size);
         }
-        self.bodies.wrap_into(&self.periodic);
+        if self.bodies.wrap_into(&self.periodic) {
+            self.contacts.bodies_wrapped();
+        }
         self.time += dt;
         self.steps += 1;
         self.last_dt = dt;
