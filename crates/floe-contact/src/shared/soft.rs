@@ -33,7 +33,8 @@ pub struct SoftPair {
     /// Effective rolling radius R* = R_a R_b / (R_a + R_b) (a wall counts as flat), m.
     pub rolling_radius: f64,
     /// Shift of the image of `b` that `a` meets (zero unless across a periodic boundary; set
-    /// by the solver at the start of every step, as bodies wrap round only between steps).
+    /// when the pair is made and found again at the start of the step after a body wrapped
+    /// round, see `ContactSolver::bodies_wrapped`).
     pub offset: Vector,
 }
 
