@@ -97,26 +97,27 @@ def test_force_on_a_fixed_disc_is_the_buoyancy():
     assert abs(fx) < 1e-3 * buoyancy
 
 
-def tank_with_half_submerged_cube(n_depth):
-    """A 0.5 m cube of still water (tank 0.5 × 0.5 × 0.65 m) with a fixed cube of side 6 Δx,
-    a closed mesh wall, with its faces on lattice cell boundaries and its centre on the free
-    surface (so the fluid it displaces is exactly half its volume). Returns (simulation,
-    centre, submerged volume). The fully submerged cube and sphere are bodies in
-    test_bodies_in_fluid."""
+def tank_with_half_submerged_cube(n_depth, side=0.25):
+    """A 0.5 m cube of still water (tank 0.5 × 0.5 × 0.65 m) with a fixed cube of side `side`,
+    a closed mesh wall, with its faces on lattice cell boundaries (`side` a multiple of 2 Δx)
+    and its centre on the free surface (so the fluid it displaces is exactly half its volume).
+    Returns (simulation, centre, submerged volume). The fully submerged cube and sphere are
+    bodies in test_bodies_in_fluid."""
     import pyvista as pv
 
     depth = 0.5
     dx = depth / n_depth
+    assert abs(side / (2 * dx) - round(side / (2 * dx))) < 1e-9
     scene = floe.Scene(3, dx)
     scene.add_box_walls([0.0] * 3, [depth, depth, 1.3 * depth])
     axis = np.arange(0.5 * dx, depth, dx)
     grid = np.stack(np.meshgrid(axis, axis, axis, indexing="ij"), axis=-1).reshape(-1, 3)
-    half = 3 * dx
+    half = 0.5 * side
     centre = np.array([0.25, 0.25, depth])
-    surface = pv.Cube(center=centre, x_length=2 * half, y_length=2 * half, z_length=2 * half)
+    surface = pv.Cube(center=centre, x_length=side, y_length=side, z_length=side)
     scene.add_mesh_wall(surface, fluid="outside", name="body")
     scene.add_fluid(grid[np.abs(grid - centre).max(axis=1) >= half + 0.5 * dx - 1e-12])
-    return scene.build(), centre, 0.5 * (2 * half) ** 3
+    return scene.build(), centre, 0.5 * side**3
 
 
 def late_body_load_3d(sim, centre, duration=0.6):
@@ -136,15 +137,19 @@ def late_body_load_3d(sim, centre, duration=0.6):
 
 @pytest.mark.slow
 def test_force_on_a_half_submerged_fixed_3d_box_is_the_buoyancy():
-    """A cube of side 6 Δx at H/16 held with its centre on the free surface, averaged over the
-    second half of 0.6 s (no relaxation): vertical force = ρ0 g V within 2% (measured 1.0134:
-    the issue's 0.5% is not reached here in 3D; in 2D it is, at H/40), horizontal force and
-    moment about the centre negligible (the scene is symmetric)."""
+    """A 0.25 m cube (8 Δx at H/16, 4 Δx under water) held with its centre on the free
+    surface, relaxed for 0.5 s (`Simulation.relax`, as the still tanks) and then averaged over
+    the second half of 0.6 s: vertical force = ρ0 g V within 0.5% (measured 1.0017; H/20
+    1.0031, `benchmarks/fixed_bodies.py --dim 3 --shapes half`), horizontal force and moment
+    about the centre negligible (the scene is symmetric). H/24 gives 1.0034; without the
+    relaxation 1.0031, 1.0050 and 1.0055 at H/16, H/20 and H/24. A cube of 6 Δx (3 Δx under
+    water) read 1.0134 at H/16 without relaxation (the 2% this test allowed before)."""
     sim, centre, volume = tank_with_half_submerged_cube(16)
+    sim.relax(0.5)
     buoyancy = 1000.0 * G * volume
     force, moment = late_body_load_3d(sim, centre)
     print(f"3D box (half), H/16: Fz / (ρ g V) = {force[2] / buoyancy:.4f}")
-    assert abs(force[2] / buoyancy - 1.0) < 0.02
+    assert abs(force[2] / buoyancy - 1.0) < 0.005
     assert np.abs(force[:2]).max() < 1e-4 * buoyancy
     assert np.abs(moment).max() < 1e-4 * buoyancy * 0.1
 
