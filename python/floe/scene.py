@@ -63,7 +63,7 @@ class Scene(BodyBuilder, SceneFileMixin):
         off.
     wall_shift : coefficient α of near-wall shifting (consistent walls): a particle left with
         a hole between it and a wall or body, as a body entering the water leaves under it, is
-        carried towards the surface (never closer than Δx/2) at up to α·c0·h·|∇C| until its
+        carried towards the surface (never closer than Δx/4) at up to α·c0·h·|∇C| until its
         kernel sum matches the walls' fluid fraction; zero on a relaxed lattice (default 0.1);
         0 switches it off.
     domain : (lower, upper) bounds outside which a particle stops the run; default: the walls'
