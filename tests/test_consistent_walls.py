@@ -97,17 +97,18 @@ def test_force_on_a_fixed_disc_is_the_buoyancy():
     assert abs(fx) < 1e-3 * buoyancy
 
 
-def tank_with_half_submerged_cube(n_depth, side=0.25):
-    """A 0.5 m cube of still water (tank 0.5 × 0.5 × 0.65 m) with a fixed cube of side `side`,
-    a closed mesh wall, with its faces on lattice cell boundaries (`side` a multiple of 2 Δx)
-    and its centre on the free surface (so the fluid it displaces is exactly half its volume).
+def tank_with_half_submerged_cube(n_depth):
+    """A 0.5 m cube of still water (tank 0.5 × 0.5 × 0.65 m) with a fixed 0.25 m cube, a closed
+    mesh wall, with its faces on lattice cell boundaries (`n_depth` a multiple of 4) and its
+    centre on the free surface (so the fluid it displaces is exactly half its volume).
     Returns (simulation, centre, submerged volume). The fully submerged cube and sphere are
     bodies in test_bodies_in_fluid."""
     import pyvista as pv
 
     depth = 0.5
     dx = depth / n_depth
-    assert abs(side / (2 * dx) - round(side / (2 * dx))) < 1e-9
+    side = 0.25
+    assert n_depth % 4 == 0
     scene = floe.Scene(3, dx)
     scene.add_box_walls([0.0] * 3, [depth, depth, 1.3 * depth])
     axis = np.arange(0.5 * dx, depth, dx)

@@ -81,8 +81,8 @@ impl DemSimulation {
     pub fn set_periodicity(&mut self, periodic: Periodicity) {
         self.periodic = periodic;
         self.contacts.set_periodicity(periodic);
+        // set_periodicity has marked the pairs' images for a new search at the next step.
         self.bodies.wrap_into(&periodic);
-        self.contacts.bodies_wrapped();
     }
 
     /// The domain's periods.
