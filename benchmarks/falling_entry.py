@@ -1,16 +1,17 @@
 """Why a dropped body floats high (issue 5): the 500 kg/m³ square of :mod:`floe.falling`
 released 5 cm above the water (``dropped``, the test case), with its lowest corner touching it
 (``touching``), or placed half submerged at 45° with the water cut out round it (``placed``),
-optionally with another wall treatment, near-wall shifting or spacing. Prints the submerged
-fraction over time (Archimedes: 0.5), the mean over the last 0.5 s, and at the end the head
-``p/(ρ0 g) + z`` of the particles within 1.25 Δx of the square above that of the water at the
-same height away from it (|x − x_c| > 0.15 m), which is what holds a dropped square up, and how
-the consistent walls see
+optionally with another density, wall treatment, near-wall shifting, hole filling or spacing.
+Prints the submerged fraction over time (Archimedes: 0.5), the mean over the last 0.5 s, and at
+the end the head ``p/(ρ0 g) + z`` of the particles within 1.25 Δx of the square above that of
+the water at the same height away from it (|x − x_c| > 0.15 m), which is what holds a dropped
+square up, and how the consistent walls see
 the first row of particles below the square's centre (within Δx of it): its kernel fraction's
 shortfall γ − Σ_b ω_b W_ab (lattice value about −0.05 to 0 at a wall, +0.09 to +0.2 under a free
 surface) and the weight of its renormalised pressure force.
 
     python benchmarks/falling_entry.py dropped touching placed --dx 0.01 --duration 3 --threads 2
+    python benchmarks/falling_entry.py dropped --wall-fill 0.15 --duration 6 --threads 1
 """
 
 from __future__ import annotations
@@ -73,13 +74,15 @@ def run_case(case: str, args) -> tuple[dict, dict]:
     state at its end."""
     drop, tilt = CASES[case]
     shift = {} if args.wall_shift is None else {"wall_shift": args.wall_shift}
+    if args.wall_fill is not None:
+        shift["wall_fill"] = args.wall_fill
     found = {}
 
     def measure(sim, square):
         found["excess"] = head_excess(sim, square, args.dx)
         found["row"] = first_row(sim, square, args.dx)
 
-    result = falling.run(500.0, dx=args.dx, duration=args.duration, threads=args.threads, drop=drop,
+    result = falling.run(args.density, dx=args.dx, duration=args.duration, threads=args.threads, drop=drop,
                          tilt=tilt, walls=args.walls, at_end=measure, **shift)
     return result, found
 
@@ -91,6 +94,8 @@ def main() -> None:
     parser.add_argument("--duration", type=float, default=3.0)
     parser.add_argument("--walls", default="consistent", choices=("consistent", "fraction", "conservative"))
     parser.add_argument("--wall-shift", type=float, help="near-wall shifting α (0: off; default: Scene's)")
+    parser.add_argument("--wall-fill", type=float, help="hole filling F (0: off; default: Scene's)")
+    parser.add_argument("--density", type=float, default=500.0, help="the square's density [kg/m³]")
     parser.add_argument("--threads", type=int, default=0)
     args = parser.parse_args()
     for case in args.cases:
@@ -102,7 +107,9 @@ def main() -> None:
                            for t in np.arange(0.5, args.duration + 1e-9, 0.5))
         speed = result["particles"] * result["steps"] / result["wall"]
         shift = "default" if args.wall_shift is None else f"{args.wall_shift:g}"
-        print(f"{case} ({args.walls}, wall shift {shift}, dx {args.dx}): submerged {series}; "
+        fill = "default" if args.wall_fill is None else f"{args.wall_fill:g}"
+        print(f"{case} {args.density:g} kg/m³ ({args.walls}, wall shift {shift}, fill {fill}, dx {args.dx}): "
+              f"submerged {series}; lowest corner {1000 * state['lowest']:.1f} mm; "
               f"last 0.5 s {state['submerged']:.3f}, angle {state['angle']:.1f}°; "
               f"head next to it {1000 * found['excess']:+.1f} mm; first row ({count}): γ − kernel "
               f"fraction {shortfall:+.3f}, renormalised weight {weight:.2f}; "

@@ -2,11 +2,12 @@
 left with a hole between it and a wall towards the wall; issue 5, a body entering the water
 leaves such holes under it). It must leave still water next to walls exactly as it is (zero on
 the lattice: the water the tests of the consistent walls check is untouched) and close a hole
-next to a wall faster than the scheme does without it.
+next to a wall faster than the scheme does without it; hole filling (`Scene(wall_fill=F)`,
+which carries the particle's neighbours into the hole) closes it further.
 
 Reference: on the regular lattice next to a flat wall every particle's kernel sum matches the
-walls' fluid fraction γ (shortfall −0.05 to 0), so the shift's gate is closed there and the run
-must be bit-for-bit that without shifting."""
+walls' fluid fraction γ (shortfall −0.05 to 0), so the gates of the shift and of the filling are
+closed there and the run must be bit-for-bit that without either."""
 
 import numpy as np
 import pytest
@@ -19,11 +20,13 @@ DX = DEPTH / N
 HOLE = np.array([10.5 * DX, 0.5 * DX])
 
 
-def tank(shift, dim=2, hole=False, n=N):
+def tank(shift, dim=2, hole=False, n=N, fill=None):
     """A tank of still water on the lattice (no relaxation), `hole`: without the first-row
-    particle at :data:`HOLE`."""
+    particle at :data:`HOLE`; `fill` is the hole-filling coefficient (default: 1.5 `shift`,
+    the defaults' ratio)."""
     dx = DEPTH / n
-    scene = floe.Scene(dim, dx, wall_shift=shift, threads=1)
+    fill = 1.5 * shift if fill is None else fill
+    scene = floe.Scene(dim, dx, wall_shift=shift, wall_fill=fill, threads=1)
     scene.add_box_walls([0.0] * dim, [DEPTH] * (dim - 1) + [1.3 * DEPTH])
     axis = np.arange(0.5 * dx, DEPTH, dx)
     grid = np.stack(np.meshgrid(*[axis] * dim, indexing="ij"), axis=-1).reshape(-1, dim)
@@ -41,7 +44,7 @@ def positions_after(sim, duration):
 @pytest.mark.parametrize(("dim", "n", "duration"), [(2, N, 0.3), (3, 8, 0.1)])
 def test_still_water_is_left_exactly_as_it_is(dim, n, duration):
     """2D H/20 for 0.3 s and 3D H/8 for 0.1 s from the lattice: every particle where it is
-    without shifting, to round-off."""
+    without shifting and filling, to round-off."""
     shifted = positions_after(tank(0.1, dim, n=n), duration)
     plain = positions_after(tank(0.0, dim, n=n), duration)
     assert np.abs(shifted - plain).max() < 1e-12
@@ -58,11 +61,23 @@ def shortfall_at_hole(sim):
 def test_a_hole_at_the_floor_is_closed_faster():
     """A first-row particle left out of a 2D H/20 tank (shortfall 0.11 round it at the start):
     after 0.3 s the largest kernel-sum shortfall round the hole is at least 15% smaller with
-    shifting (α = 0.1) than without. Measured 0.058 against 0.073 (the scheme closes it too,
-    more slowly: 0.046 against 0.055 at 1 s)."""
+    shifting (α = 0.1, F = 0.15) than without. Measured 0.037 against 0.073 (the scheme closes
+    it too, more slowly)."""
     shifted, plain = tank(0.1, hole=True), tank(0.0, hole=True)
     shifted.run(0.3)
     plain.run(0.3)
     gap_shifted, gap_plain = shortfall_at_hole(shifted), shortfall_at_hole(plain)
     print(f"hole: shortfall {gap_shifted:.3f} shifted, {gap_plain:.3f} plain")
     assert gap_shifted < 0.85 * gap_plain
+
+
+def test_filling_closes_a_hole_the_shift_towards_the_wall_leaves():
+    """The same hole with the shift towards the wall alone (F = 0) and with hole filling: the
+    neighbours moving in close it further in 0.3 s (at least 15% smaller shortfall). Measured
+    0.037 against 0.050."""
+    filled, alone = tank(0.1, hole=True), tank(0.1, hole=True, fill=0.0)
+    filled.run(0.3)
+    alone.run(0.3)
+    gap_filled, gap_alone = shortfall_at_hole(filled), shortfall_at_hole(alone)
+    print(f"hole: shortfall {gap_filled:.3f} filled, {gap_alone:.3f} shift alone")
+    assert gap_filled < 0.85 * gap_alone

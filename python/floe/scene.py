@@ -66,6 +66,11 @@ class Scene(BodyBuilder, SceneFileMixin):
         carried towards the surface (never closer than Δx/4) at up to α·c0·h·|∇C| until its
         kernel sum matches the walls' fluid fraction; zero on a relaxed lattice (default 0.1);
         0 switches it off.
+    wall_fill : coefficient F of hole filling, the other half of near-wall shifting: the
+        neighbours of such a particle are carried into its hole at up to F·c0·h·|∇s| (s the
+        hole gate, zero on a relaxed lattice). Default 0 (off); 0.15 makes a dropped light body
+        float at its Archimedes draft, but slows its turning and can leave a heavy one resting
+        on a row of particles (README, "Not yet right").
     domain : (lower, upper) bounds outside which a particle stops the run; default: the walls'
         bounding box grown by 4h (no bounds when there are no walls or some axis is
         periodic). Not checked along periodic axes.
@@ -103,6 +108,7 @@ class Scene(BodyBuilder, SceneFileMixin):
         wall_reconstruction: float = 0.5,
         wall_contact: float = 0.1,
         wall_shift: float = 0.1,
+        wall_fill: float = 0.0,
         walls: str = "consistent",
         gamma_floor: float = 0.6,
         periodic=None,
@@ -143,6 +149,7 @@ class Scene(BodyBuilder, SceneFileMixin):
             wall_reconstruction=real("wall_reconstruction", wall_reconstruction, 0.0, 1.0),
             wall_contact=real("wall_contact", wall_contact, 0.0),
             wall_shift=real("wall_shift", wall_shift, 0.0),
+            wall_fill=real("wall_fill", wall_fill, 0.0),
             walls=choice("walls", walls, WALLS),
             gamma_floor=real("gamma_floor", gamma_floor, 1e-3, 1.0),
             periodic=None if periodic is None else periodic_axes(periodic, dim),

@@ -57,7 +57,7 @@ macro_rules! dimension_bindings {
 
                 /// Sets every option at once (strings for the choices; `c0 = None` is automatic).
                 #[allow(clippy::too_many_arguments)]
-                #[pyo3(signature = (*, h_factor, kernel, c0, rho0, gamma, order, limiter, gradient, riemann, cfl, gravity, threads, domain, wall_reconstruction = 0.5, wall_contact = 0.1, wall_shift = 0.1, walls = "consistent", gamma_floor = 0.6, periodic = None))]
+                #[pyo3(signature = (*, h_factor, kernel, c0, rho0, gamma, order, limiter, gradient, riemann, cfl, gravity, threads, domain, wall_reconstruction = 0.5, wall_contact = 0.1, wall_shift = 0.1, wall_fill = 0.0, walls = "consistent", gamma_floor = 0.6, periodic = None))]
                 fn configure(
                     &mut self,
                     h_factor: f64,
@@ -76,6 +76,7 @@ macro_rules! dimension_bindings {
                     wall_reconstruction: f64,
                     wall_contact: f64,
                     wall_shift: f64,
+                    wall_fill: f64,
                     walls: &str,
                     gamma_floor: f64,
                     periodic: Option<Vec<Option<(f64, f64)>>>,
@@ -121,6 +122,7 @@ macro_rules! dimension_bindings {
                     c.wall_reconstruction = wall_reconstruction;
                     c.wall_contact = wall_contact;
                     c.wall_shift = wall_shift;
+                    c.wall_fill = wall_fill;
                     c.walls = match walls {
                         "consistent" => WallTreatment::Consistent,
                         "fraction" => WallTreatment::Fraction,

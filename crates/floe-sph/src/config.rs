@@ -130,6 +130,16 @@ pub struct FluidConfig {
     /// over 5.5–6 s) and 0.946 (1000 kg/m³, 2.5–3 s) of their area under water, against 0.39
     /// and 0.88 without (Archimedes: 0.5 and 1).
     pub wall_shift: f64,
+    /// Coefficient F of hole filling, the second part of near-wall shifting (consistent walls
+    /// only; see `FluidSolver::fill_holes`): the neighbours of a particle with a hole towards
+    /// its walls are carried into it at up to F c0 h |∇s| (s the hole gate); zero on the lattice
+    /// next to walls. 0 (the default) switches it off. With F = 0.15 the dropped 500 kg/m³
+    /// square of the falling-solids case (Δx = a/10) keeps half its area under water as
+    /// Archimedes says (see the README, "Not yet right"), where `wall_shift` alone leaves 0.458;
+    /// but it then turns more slowly towards its 45° (39.2° at 6 s, against 42.6°), and the
+    /// dropped 2000 kg/m³ square came to rest on a single row of particles 4.2 mm above the
+    /// floor: not yet the default.
+    pub wall_fill: f64,
     /// Wall treatment.
     pub walls: WallTreatment,
     /// Smallest fluid fraction the consistent treatment divides by (METHOD-NOTES §11: 0.6;
@@ -157,6 +167,7 @@ impl FluidConfig {
             wall_reconstruction: 0.5,
             wall_contact: 0.1,
             wall_shift: 0.1,
+            wall_fill: 0.0,
             walls: WallTreatment::Consistent,
             gamma_floor: 0.6,
         }
@@ -194,6 +205,9 @@ impl FluidConfig {
         }
         if !(self.wall_shift.is_finite() && self.wall_shift >= 0.0) {
             return Err(format!("wall_shift must be >= 0, got {}", self.wall_shift));
+        }
+        if !(self.wall_fill.is_finite() && self.wall_fill >= 0.0) {
+            return Err(format!("wall_fill must be >= 0, got {}", self.wall_fill));
         }
         if !(self.gamma_floor > 0.0 && self.gamma_floor <= 1.0) {
             return Err(format!("gamma_floor must lie in (0, 1], got {}", self.gamma_floor));

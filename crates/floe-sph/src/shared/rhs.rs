@@ -12,9 +12,12 @@ use super::particles::{Derivatives, Particles};
 use super::periodic::Periodicity;
 use super::primitives::Primitives;
 use super::wall_fraction::{wall_gradient, wall_terms};
-use crate::config::{FluidConfig, Order, Transport, WallTreatment};
+use crate::config::{FluidConfig, Order, WallTreatment};
 use crate::eos::Tait;
 use rayon::prelude::*;
+
+#[path = "wall_shift.rs"]
+mod wall_shift;
 
 /// Excess of the walls' fluid fraction γ_a over the particles' `Σ_b ω_b W_ab` (normalised by
 /// its lattice value) from which a particle counts as next to a free surface and keeps the
@@ -27,24 +30,6 @@ const FREE_SURFACE_GAP: f64 = 0.06;
 /// nearest neighbour is a free-surface particle, as in a two-particle sheet running along a
 /// wall, keeps the conservative force).
 const NEAREST_NEIGHBOUR_REACH: f64 = 1.2;
-/// Shortfall `γ_a − Σ_b ω_b W_ab / S` from which near-wall shifting starts (full
-/// [`FREE_SURFACE_BLEND`] above it; see [`FluidSolver::wall_shift`]): above the relaxed
-/// lattice's −0.05 to 0 next to walls and the ≈ 1% by which the Tait compression of still
-/// water (c0 = 10 √(gH)) shrinks the particles' volumes at the floor (from 0, interior
-/// particles 2.5 Δx above a tank's floor were shifted by 1e-8 m in 0.3 s).
-const SHIFT_GAP: f64 = 0.02;
-/// Distance to a wall [Δx] within which near-wall shifting stops (full from twice it): it
-/// never carries a particle into the reach of the wall contact pressure (0.2 h = 0.26 Δx).
-/// Measured on the dropped 500 kg/m³ square (benchmarks/falling_entry.py, Δx = a/10, α = 0.1,
-/// shortfall gate from 0, no alignment gate): no distance gate 0.487 of its area under water
-/// (4.5 s), from 0.25 Δx 0.484 (4.5 s), from 0.5 Δx 0.474 (3 s).
-const SHIFT_CLOSEST: f64 = 0.25;
-/// Cosine between a particle's kernel-sum residual and its walls' normal below which
-/// near-wall shifting stops (full at 1): a free-surface particle of the top row 2.5 Δx from a
-/// tank's side wall has walls in reach and a residual with a part towards them, but its
-/// residual points at the free surface, not at the wall (it moved by 6e-6 m in 0.05 s
-/// without this gate); a hole between a particle and a wall puts the residual along the normal.
-const SHIFT_ALIGNMENT: f64 = 0.5;
 /// Width of the blend below [`FREE_SURFACE_GAP`].
 const FREE_SURFACE_BLEND: f64 = 0.04;
 /// Speed relative to its walls, over c0, from which a particle takes on all of its nearest
@@ -318,78 +303,7 @@ impl FluidSolver {
         self.smooth_approach(&particles.position, elements, wall_pairs);
         if self.config.walls == WallTreatment::Consistent {
             self.interior_blend(&particles.position, pairs, elements, wall_pairs);
-            self.wall_shift(particles, elements, wall_pairs);
-        }
-    }
-
-    /// Near-wall shifting (an ALE transport velocity, thesis §3.9; the ALE form of shifting of
-    /// Oger et al. 2016): a Lagrangian particle with walls in reach whose kernel sum falls
-    /// short of its walls' fluid fraction (`γ_a − Σ_b ω_b W_ab / S > `[`SHIFT_GAP`], S the
-    /// lattice value: a hole between it and its walls, as an entering body leaves under it) is
-    /// carried towards its walls by
-    /// `u0_a = u_a + α c0 h g_a min(0, −R_a·n̂_a) n̂_a`,
-    /// with `R_a = Σ_b ω_b ∇_a W_ab − Σ_k G_ak` the gradient of the total (particle plus wall)
-    /// kernel fraction, `n̂_a` the direction of `Σ_k G_ak` (into the fluid), α =
-    /// `FluidConfig::wall_shift` and the gate `g_a` the product of three ramps from 0 to 1: the
-    /// shortfall from [`SHIFT_GAP`] to [`SHIFT_GAP`] + [`FREE_SURFACE_BLEND`], the distance to
-    /// the nearest element plane from [`SHIFT_CLOSEST`] to twice it, and the cosine between
-    /// `R_a` and `n̂_a` from [`SHIFT_ALIGNMENT`] to 1 (a hole towards the wall, not a free
-    /// surface beside it). On the lattice next to walls the gate is closed (the tank of still
-    /// water runs bit for bit as without it, `tests/test_wall_shift.py`); a particle is never
-    /// carried closer than [`SHIFT_CLOSEST`] to a wall. Only the transport velocity changes:
-    /// the pair fluxes stay antisymmetric, so the fluid's mass and momentum are conserved as
-    /// before (the wall terms keep only the pressure, not the small convective flux
-    /// `ρ u (u0 − u)·n` a shifted particle would carry through an element).
-    fn wall_shift(&mut self, particles: &Particles, elements: &Elements, wall_pairs: &NeighbourList) {
-        let alpha = self.config.wall_shift;
-        if alpha == 0.0 {
-            return;
-        }
-        let scale = alpha * self.config.c0 * self.config.h();
-        let dx = self.config.dx;
-        let this = &*self;
-        let shifts: Vec<Vector> = (0..particles.len())
-            .into_par_iter()
-            .map(|a| {
-                if particles.transport[a] != Transport::Lagrangian {
-                    return Vector::zeros();
-                }
-                let short = ((this.support_shortfall(a) - SHIFT_GAP) / FREE_SURFACE_BLEND).clamp(0.0, 1.0);
-                if short == 0.0 {
-                    return Vector::zeros();
-                }
-                let base = wall_pairs.start(a);
-                let mut wall = Vector::zeros();
-                let mut nearest = f64::INFINITY;
-                let xa = particles.position[a];
-                for (slot, &k) in wall_pairs.of(a).iter().enumerate() {
-                    let k = k as usize;
-                    let factor = this.wall_factors[base + slot];
-                    if factor == Vector::zeros() {
-                        continue;
-                    }
-                    wall += factor;
-                    let x = this.periodic.image_near(&elements.position[k], &xa);
-                    let n = elements.facing_normal(k, &x);
-                    nearest = nearest.min((x - elements.position[k]).dot(&n).abs());
-                }
-                let norm = wall.norm();
-                let far = ((nearest - SHIFT_CLOSEST * dx) / (SHIFT_CLOSEST * dx)).clamp(0.0, 1.0);
-                if norm == 0.0 || far == 0.0 {
-                    return Vector::zeros();
-                }
-                let normal = wall / norm;
-                let residual = this.grads.kernel_sum[a] - wall;
-                let along = residual.dot(&normal);
-                if along <= 0.0 {
-                    return Vector::zeros();
-                }
-                let aligned = ((along / residual.norm() - SHIFT_ALIGNMENT) / (1.0 - SHIFT_ALIGNMENT)).clamp(0.0, 1.0);
-                normal * (-along * short * far * aligned * scale)
-            })
-            .collect();
-        for (u0, shift) in self.prims.transport.iter_mut().zip(shifts) {
-            *u0 += shift;
+            self.wall_shift(particles, elements, wall_pairs, pairs);
         }
     }
 
