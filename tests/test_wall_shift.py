@@ -20,12 +20,14 @@ DX = DEPTH / N
 HOLE = np.array([10.5 * DX, 0.5 * DX])
 
 
-def tank(shift, dim=2, hole=False, n=N, fill=None):
+#: Hole-filling coefficient F the README measures (off by default).
+FILL = 0.15
+
+
+def tank(shift, dim=2, hole=False, n=N, fill=0.0):
     """A tank of still water on the lattice (no relaxation), `hole`: without the first-row
-    particle at :data:`HOLE`; `fill` is the hole-filling coefficient (default: 1.5 `shift`,
-    the defaults' ratio)."""
+    particle at :data:`HOLE`; `shift` and `fill` are the coefficients α and F."""
     dx = DEPTH / n
-    fill = 1.5 * shift if fill is None else fill
     scene = floe.Scene(dim, dx, wall_shift=shift, wall_fill=fill, threads=1)
     scene.add_box_walls([0.0] * dim, [DEPTH] * (dim - 1) + [1.3 * DEPTH])
     axis = np.arange(0.5 * dx, DEPTH, dx)
@@ -45,7 +47,7 @@ def positions_after(sim, duration):
 def test_still_water_is_left_exactly_as_it_is(dim, n, duration):
     """2D H/20 for 0.3 s and 3D H/8 for 0.1 s from the lattice: every particle where it is
     without shifting and filling, to round-off."""
-    shifted = positions_after(tank(0.1, dim, n=n), duration)
+    shifted = positions_after(tank(0.1, dim, n=n, fill=FILL), duration)
     plain = positions_after(tank(0.0, dim, n=n), duration)
     assert np.abs(shifted - plain).max() < 1e-12
 
@@ -61,8 +63,8 @@ def shortfall_at_hole(sim):
 def test_a_hole_at_the_floor_is_closed_faster():
     """A first-row particle left out of a 2D H/20 tank (shortfall 0.11 round it at the start):
     after 0.3 s the largest kernel-sum shortfall round the hole is at least 15% smaller with
-    shifting (α = 0.1, F = 0.15) than without. Measured 0.037 against 0.073 (the scheme closes
-    it too, more slowly)."""
+    the default shifting (α = 0.1, no filling) than without. Measured 0.050 against 0.073 (the
+    scheme closes it too, more slowly)."""
     shifted, plain = tank(0.1, hole=True), tank(0.0, hole=True)
     shifted.run(0.3)
     plain.run(0.3)
@@ -75,7 +77,7 @@ def test_filling_closes_a_hole_the_shift_towards_the_wall_leaves():
     """The same hole with the shift towards the wall alone (F = 0) and with hole filling: the
     neighbours moving in close it further in 0.3 s (at least 15% smaller shortfall). Measured
     0.037 against 0.050."""
-    filled, alone = tank(0.1, hole=True), tank(0.1, hole=True, fill=0.0)
+    filled, alone = tank(0.1, hole=True, fill=FILL), tank(0.1, hole=True)
     filled.run(0.3)
     alone.run(0.3)
     gap_filled, gap_alone = shortfall_at_hole(filled), shortfall_at_hole(alone)
