@@ -56,8 +56,8 @@ def test_light_square_floats_corner_down():
 # for free surface) and carries more head than the water beside it (benchmarks/
 # falling_entry.py; README, "Not yet right"). Near-wall shifting closes part of that hole
 # (it took the 1000 kg/m³ square from 12% out of the water to 5%). Hole filling
-# (`Scene(wall_fill=0.15)`, off by default) gives 0.491, but then this square turned only to
-# 39.2° and the 2000 kg/m³ one rested on a row of particles 4.2 mm above the floor (README).
+# (`Scene(wall_fill=0.15)`, off by default) gives 0.491-0.497, but then this square stops
+# short of 45° (39.2-40.5° at 6 s, 41.3° at 9 s; README).
 # Open in issue 5; this check is expected to fail until that is fixed.
 FLOATS_HIGH = "a dropped square floats high (issue 5): 0.458 of a 500 kg/m³ square submerged"
 

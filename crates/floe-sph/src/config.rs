@@ -135,10 +135,10 @@ pub struct FluidConfig {
     /// its walls are carried into it at up to F c0 h |∇s| (s the hole gate); zero on the lattice
     /// next to walls. 0 (the default) switches it off. With F = 0.15 the dropped 500 kg/m³
     /// square of the falling-solids case (Δx = a/10) keeps 0.491 of its area under water over
-    /// 5.5–6 s (Archimedes: 0.5; `wall_shift` alone leaves 0.458), but it then turns more
-    /// slowly towards its 45° (39.2°, against 42.6°), and the dropped 2000 kg/m³ square came to
-    /// rest on a single row of particles 4.2 mm above the floor (README, "Not yet right"): not
-    /// yet the default.
+    /// 5.5–6 s (Archimedes: 0.5; `wall_shift` alone leaves 0.458; 0.497 since the partial
+    /// renormalisation of ill-conditioned particles), but it then stops short of its 45°
+    /// (39.2–40.5° at 6 s, 41.3° at 9 s, against 42.6° at 6 s without; README, "Not yet
+    /// right"): not yet the default.
     pub wall_fill: f64,
     /// Wall treatment.
     pub walls: WallTreatment,

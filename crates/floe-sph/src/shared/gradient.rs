@@ -22,6 +22,8 @@ pub struct Gradients {
     pub density: Vec<Vector>,
     /// Velocity gradients.
     pub velocity: Vec<Matrix>,
+    /// `M_a = Σ_b ω_b ∇_a W_ab ⊗ (x_b − x_a)` (symmetric: the kernel is radial).
+    pub moment: Vec<Matrix>,
     /// `M_a⁻¹` of the renormalised gradient, or `None` where `M_a` is singular.
     pub inverse: Vec<Option<Matrix>>,
     /// `Σ_b ω_b ∇_a W_ab`, the kernel-gradient sum: zero in the bulk, ≈ ∇γ_a = Σ_k G_ak next to
@@ -51,6 +53,7 @@ impl Gradients {
         let n = position.len();
         self.density.resize(n, Vector::zeros());
         self.velocity.resize(n, Matrix::zeros());
+        self.moment.resize(n, Matrix::zeros());
         self.inverse.resize(n, None);
         self.kernel_sum.resize(n, Vector::zeros());
         self.kernel_fraction.resize(n, 0.0);
@@ -58,10 +61,10 @@ impl Gradients {
             .par_iter_mut()
             .zip(self.velocity.par_iter_mut())
             .zip(self.inverse.par_iter_mut().zip(self.kernel_sum.par_iter_mut()))
-            .zip(self.kernel_fraction.par_iter_mut())
+            .zip(self.kernel_fraction.par_iter_mut().zip(self.moment.par_iter_mut()))
             .enumerate()
             .with_min_len(256)
-            .for_each(|(a, (((grad_rho, grad_u), (inverse, kernel_sum)), fraction))| {
+            .for_each(|(a, (((grad_rho, grad_u), (inverse, kernel_sum)), (fraction, moment)))| {
                 let xa = position[a];
                 let mut m = Matrix::zeros();
                 let mut g_rho = Vector::zeros();
@@ -87,6 +90,7 @@ impl Gradients {
                 *kernel_sum = sum;
                 *fraction = value_sum;
                 *inverse = try_inverse(&m, MIN_RENORMALISATION_DET);
+                *moment = m;
                 match kind {
                     GradientKind::Plain => {
                         *grad_rho = g_rho;

@@ -16,8 +16,12 @@ use crate::config::{FluidConfig, Order, WallTreatment};
 use crate::eos::Tait;
 use rayon::prelude::*;
 
+#[path = "renormalisation.rs"]
+mod renormalisation;
 #[path = "wall_shift.rs"]
 mod wall_shift;
+
+use renormalisation::weighted_pseudo_inverse;
 
 /// Excess of the walls' fluid fraction γ_a over the particles' `Σ_b ω_b W_ab` (normalised by
 /// its lattice value) from which a particle counts as next to a free surface and keeps the
@@ -43,17 +47,6 @@ const FAST_ALONG_WALL: f64 = 0.01;
 /// surface); 0.5: 0.034%, 0.017%, 0.22%; 0.25: 0.046%, 0.028%, 0.14%; 0: 0.08%, 0.05%, 0.07%
 /// but in 2D the surface rises at the walls (0.13 Δx at H/20, 0.19 Δx at H/40 after 10 s).
 const SLOW_NEIGHBOUR_SHARE: f64 = 0.25;
-
-/// Largest amplification `|M_a⁻¹|_F λ/√DIM` of a particle's renormalisation matrix (1 in the
-/// bulk) at which its pressure force is fully renormalised; none from twice it. On the regular
-/// lattice (h = 1.3 Δx, Wendland) a particle at a flat wall has 1.7 (2D) / 1.6 (3D), at an edge
-/// 2.9 / 2.5, in a 3D corner 3.8, in a two-row layer 1.9 / 1.7: all untouched. A particle
-/// squeezed into one disordered row between a body and a wall has a nearly singular `M_a`
-/// (its determinant can stay above
-/// [`super::gradient::MIN_RENORMALISATION_DET`]): the amplified force went to
-/// the elements on both sides and kicked a 2000 kg/m³ square resting 1.6 Δx above the floor by
-/// 0.9 m/s in one step (element pressures ±1 MPa beside particles at 14 kPa).
-const TRUSTED_AMPLIFICATION: f64 = 8.0;
 
 /// Elements whose normals are within this angle of each other count as one face when a
 /// particle's approach direction to an element is averaged (a box's faces meet at 90°).
@@ -84,7 +77,8 @@ pub struct NearWallState {
     /// NaN where the scheme does not compute it (first order with the conservative walls).
     pub kernel_fraction: Vec<f64>,
     /// β_a, the weight of the renormalised pressure force (1: renormalised, 0: conservative;
-    /// all 0 unless the walls are consistent).
+    /// all 0 unless the walls are consistent; a particle with a nearly singular `M_a` is
+    /// renormalised only along the directions it resolves).
     pub renormalised_weight: Vec<f64>,
 }
 
@@ -193,16 +187,8 @@ fn split_along_normals(normals: &Matrix, excess: &Vector) -> (Vector, Vector) {
     if excess.norm_squared() == 0.0 || normals.norm_squared() == 0.0 {
         return (Vector::zeros(), *excess);
     }
-    let eigen = normals.symmetric_eigen();
-    let largest = eigen.eigenvalues.max();
-    let mut c = Vector::zeros();
-    for i in 0..super::math::DIM {
-        let value = eigen.eigenvalues[i];
-        if value > 1e-9 * largest {
-            let v: Vector = eigen.eigenvectors.column(i).into_owned();
-            c += v * (v.dot(excess) / value);
-        }
-    }
+    let (inverse, _) = weighted_pseudo_inverse(normals, |value, largest| if value > 1e-9 * largest { 1.0 } else { 0.0 });
+    let c = inverse * excess;
     (c, excess - normals * c)
 }
 
@@ -336,7 +322,7 @@ impl FluidSolver {
                 let b = b as usize;
                 if self.periodic.nearest(positions[b] - xa).norm_squared() < reach_sq { m.min(own[b]) } else { m }
             });
-            *out = (own[a] + share * (nearest - own[a])) * self.conditioning(a);
+            *out = own[a] + share * (nearest - own[a]);
         });
         self.blend = blend;
     }
@@ -345,16 +331,6 @@ impl FluidSolver {
     /// falls short of its walls' fluid fraction (a free surface or a hole in its support).
     fn support_shortfall(&self, a: usize) -> f64 {
         self.gamma[a] - self.grads.kernel_fraction[a] / self.lattice.shepard
-    }
-
-    /// How far particle a's `M_a` can be trusted for the renormalised pressure force: 1 while
-    /// its amplification `|M_a⁻¹|_F λ/√DIM` (1 in the bulk) is at most
-    /// [`TRUSTED_AMPLIFICATION`], 0 from twice that, linear between (0 where `M_a` is singular).
-    fn conditioning(&self, a: usize) -> f64 {
-        self.grads.inverse[a].map_or(0.0, |m| {
-            let amplification = m.norm() * self.lattice.moment / (super::math::DIM as f64).sqrt();
-            (2.0 - amplification / TRUSTED_AMPLIFICATION).clamp(0.0, 1.0)
-        })
     }
 
     /// The direction along which particle a's speed relative to element k enters the wall
@@ -472,21 +448,6 @@ impl FluidSolver {
         force
     }
 
-    /// `M_a⁻¹` and the weight β_a > 0 when particle a's pressure force is taken in renormalised
-    /// difference form (consistent walls, some wall in reach, no free surface near, `M_a`
-    /// regular), else `None`; the caller also requires a wall term (Σ_k |G_ak| > 0).
-    #[inline]
-    fn renormalised_inverse(&self, a: usize) -> Option<(Matrix, f64)> {
-        if self.config.walls != WallTreatment::Consistent {
-            return None;
-        }
-        let blend = self.blend[a];
-        if blend == 0.0 {
-            return None;
-        }
-        self.grads.inverse[a].map(|m| (m, blend))
-    }
-
     /// The wall star pressure of particle a and element k and, when a's pressure force is
     /// renormalised (`renormalised`), a's extrapolated pressure (else 0).
     #[inline]
@@ -521,7 +482,10 @@ impl FluidSolver {
     /// with `F_a` the pair sum above, `D_a = F_a + 2 ω_a P_a Σ_b ω_b ∇_a W_ab` its difference
     /// form (zero for uniform pressure), `M_a = Σ_b ω_b ∇_a W_ab ⊗ (x_b − x_a)` and λ the bulk
     /// lattice moment: for a linear pressure field the pressure force is then `−λ ω_a ∇P`
-    /// next to walls as in the bulk, so hydrostatic water has a discrete rest state.
+    /// next to walls as in the bulk, so hydrostatic water has a discrete rest state. Where
+    /// `M_a` is nearly singular (see [`renormalisation`]), `M_a⁻¹` is its pseudo-inverse and
+    /// the β_a-terms taken off `F_a` and the wall terms are projected onto the directions it
+    /// resolves (`P_a F_a`, `P_a G_ak`): along the others the force stays conservative.
     /// Each pair flux is computed once, with the lower index as the left state, and added to
     /// one particle and subtracted from the other, so the two receive bit-for-bit opposite
     /// fluxes: away from walls mass and momentum are conserved to round-off, and the result
@@ -636,7 +600,7 @@ impl FluidSolver {
                     let wall_base = wall_pairs.start(a);
                     let mut wall_static = Vector::zeros();
                     let mut normals = Matrix::zeros();
-                    let renormalised = this.renormalised_inverse(a);
+                    let renormalised = this.renormalisation(a);
                     for (slot, &k) in wall_pairs.of(a).iter().enumerate() {
                         let k = k as usize;
                         let factor = this.wall_factors[wall_base + slot];
@@ -661,12 +625,12 @@ impl FluidSolver {
                     *dvol = particles.volume[a] * div * inv;
                     *dm = mass;
                     let force = match renormalised.filter(|_| weight > 0.0) {
-                        Some((m_inv, blend)) => {
+                        Some(r) => {
                             let pressure = this.pair_pressure_force(a, particles, pairs, numbering, pair_pressure);
                             let difference = pressure + this.grads.kernel_sum[a] * (2.0 * particles.volume[a] * prims.pressure[a]);
-                            let renormalised = m_inv * difference * this.lattice.moment;
-                            wall_momentum -= wall_static * blend;
-                            renormalised * blend + (momentum - pressure * blend) * inv + wall_momentum * inv
+                            let renormalised = r.inverse * difference * this.lattice.moment;
+                            wall_momentum -= r.project(&wall_static) * r.weight;
+                            renormalised * r.weight + (momentum - r.project(&pressure) * r.weight) * inv + wall_momentum * inv
                         }
                         None => (momentum + wall_momentum) * momentum_inv,
                     };
@@ -756,13 +720,18 @@ impl FluidSolver {
                     }
                     let inv = self.inverse_fraction(a);
                     // size > 0, so a's wall weight is positive.
-                    let renormalised = self.renormalised_inverse(a);
+                    let renormalised = self.renormalisation(a);
                     let (p_star, p_static) = self.wall_pressures(&ctx, a, k, slot, elements, renormalised.is_some());
                     let p_wall = match renormalised {
-                        Some((_, blend)) => p_star - p_static * blend,
+                        Some(r) => p_star - p_static * r.weight,
                         None => p_star,
                     };
                     load += factor * (2.0 * particles.volume[a] * p_wall * inv);
+                    if let Some(r) = renormalised.filter(|r| r.projector.is_some()) {
+                        // The extrapolated pressure is taken off only along the resolved
+                        // directions, as in the right-hand side: give back the rest.
+                        load += (factor - r.project(&factor)) * (2.0 * particles.volume[a] * p_static * r.weight * inv);
+                    }
                     load += factor * factor.dot(&self.wall_share[a]);
                     load += self.wall_excess[a] * (size / self.wall_weight[a]);
                 }
