@@ -62,17 +62,23 @@ def corners(centre, angle: float) -> np.ndarray:
     return np.asarray(centre) + local @ np.array([[c, s], [-s, c]])
 
 
-def area_below(polygon: np.ndarray, level: float) -> float:
-    """Area of the convex `polygon` below the height `level` (clipped, shoelace formula)."""
+def clip_below(polygon: np.ndarray, level: float) -> np.ndarray:
+    """The part of the convex `polygon` ((n, 2), counter-clockwise) below the height `level`."""
     kept = []
     for p, q in zip(polygon, np.roll(polygon, -1, axis=0), strict=True):
         if p[1] <= level:
             kept.append(p)
         if (p[1] <= level) != (q[1] <= level):
             kept.append(p + (level - p[1]) / (q[1] - p[1]) * (q - p))
+    return np.array(kept).reshape(-1, 2)
+
+
+def area_below(polygon: np.ndarray, level: float) -> float:
+    """Area of the convex `polygon` below the height `level` (clipped, shoelace formula)."""
+    kept = clip_below(polygon, level)
     if len(kept) < 3:
         return 0.0
-    x, z = np.array(kept).T
+    x, z = kept.T
     return 0.5 * abs(np.dot(x, np.roll(z, -1)) - np.dot(z, np.roll(x, -1)))
 
 
