@@ -9,12 +9,16 @@ from the normal and from the along-face parts of the element loads (the renormal
 excess charged to the elements has a part along the face). ``turn FROM TO``: turned at a
 constant rate from FROM to TO over ``--turn-time`` seconds, then held; prints the torque per
 0.1 s, so that the jump when it stops reads the damping (the torque of the motion) and the
-drift after it the memory of the water next to it. ``mirror ANGLE``: lists the particles the
+drift after it the memory of the water next to it. ``dropped``: the falling-solids case
+itself (released 5 cm above the water, tilted 10°); prints per 0.5 s the angle, the torque and
+its parts next to the hydrostatic torque of the flat water level at the square's angle.
+``mirror ANGLE``: lists the particles the
 cut-out keeps that have no mirror image about the square's vertical axis (at 45° the square
 and the lattice are both mirror-symmetric, and so should be what the cut-out keeps).
 
     python benchmarks/square_torque.py fixed 40 --duration 1.5
     python benchmarks/square_torque.py turn 30 36 --turn-time 0.6 --duration 1.2
+    python benchmarks/square_torque.py dropped --duration 6
     python benchmarks/square_torque.py mirror 45
 """
 
@@ -109,6 +113,25 @@ def turn(args) -> None:
         print(f"{t0:.1f}–{t0 + 0.1:.1f} s: angle {angle:.2f}°, torque {torque:+.4f} N·m/m")
 
 
+def dropped(args) -> None:
+    scene, square = falling.falling_scene(500.0, args.dx, threads=1, wall_fill=args.wall_fill)
+    sim = scene.build()
+    rows = []
+
+    def record(s):
+        centre, angle = s.bodies["com"][square], float(s.bodies["rotation"][square])
+        _, level = falling.submerged_fraction(float(s.weights.sum()), centre, angle)
+        rows.append((s.time, math.degrees(angle) % 90.0, s.body_loads()[1][square], *torque_parts(s, square),
+                     hydrostatic(centre, angle, level)[0]))
+
+    sim.run(args.duration, output_interval=0.01, callback=record)
+    rows = np.array(rows)
+    for t0 in np.arange(0.0, args.duration - 1e-9, 0.5):
+        m = rows[(rows[:, 0] > t0) & (rows[:, 0] <= t0 + 0.5)].mean(axis=0)
+        print(f"{t0:.1f}–{t0 + 0.5:.1f} s: angle {m[1]:.2f}°, torque {m[2]:+.4f} N·m/m "
+              f"(normal parts {m[3]:+.4f}, along-face parts {m[4]:+.4f}), hydrostatic {m[5]:+.4f}")
+
+
 def mirror(args) -> None:
     sim, _ = scene_with_square(math.radians(args.angles[0]), args.dx)
     x = sim.positions
@@ -123,14 +146,16 @@ def mirror(args) -> None:
 
 def main() -> None:
     parser = argparse.ArgumentParser(description=__doc__.split("\n\n")[0])
-    parser.add_argument("case", choices=["fixed", "turn", "mirror"])
-    parser.add_argument("angles", type=float, nargs="+", help="angle(s) [deg]")
+    parser.add_argument("case", choices=["fixed", "turn", "dropped", "mirror"])
+    parser.add_argument("angles", type=float, nargs="*", help="angle(s) [deg]")
     parser.add_argument("--dx", type=float, default=0.01)
     parser.add_argument("--duration", type=float, default=1.2)
     parser.add_argument("--turn-time", type=float, default=0.6)
     parser.add_argument("--wall-fill", type=float, default=0.0, help="hole filling F")
     args = parser.parse_args()
-    {"fixed": fixed, "turn": turn, "mirror": mirror}[args.case](args)
+    if args.case != "dropped" and not args.angles:
+        parser.error(f"{args.case} needs an angle [deg]")
+    {"fixed": fixed, "turn": turn, "dropped": dropped, "mirror": mirror}[args.case](args)
 
 
 if __name__ == "__main__":
