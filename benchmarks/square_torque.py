@@ -11,7 +11,8 @@ constant rate from FROM to TO over ``--turn-time`` seconds, then held; prints th
 0.1 s, so that the jump when it stops reads the damping (the torque of the motion) and the
 drift after it the memory of the water next to it. ``dropped``: the falling-solids case
 itself (released 5 cm above the water, tilted 10°); prints per 0.5 s the angle, the torque and
-its parts next to the hydrostatic torque of the flat water level at the square's angle.
+its parts next to the hydrostatic torque of the flat water level at the square's angle and the
+torque of the pressures the water next to it reads at its elements (:func:`local_pressure_torque`).
 ``mirror ANGLE``: lists the particles the
 cut-out keeps that have no mirror image about the square's vertical axis (at 45° the square
 and the lattice are both mirror-symmetric, and so should be what the cut-out keeps).
@@ -69,6 +70,30 @@ def torque_parts(sim, square) -> tuple[float, float]:
     return tuple(float((lever[:, 0] * f[:, 1] - lever[:, 1] * f[:, 0]).sum()) for f in parts)
 
 
+def local_pressure_torque(sim, square) -> float:
+    """Torque about the square's centre of the pressures the water next to it reads at its
+    elements: at each element the mean of the particles' `p + ρ0 g (z − z_k)` within 2 h
+    (weighted as :func:`floe.output.probe_pressures`), clipped at 0 (elements above the water
+    line read less), times `−s_k n_k`. A diagnostic, not the scheme's load: held at 40° it
+    reads 0.088 N·m/m after 1 s against the hydrostatic 0.078."""
+    elements = sim.body_elements(square)
+    positions = np.asarray(sim.element_positions)[elements]
+    normals = np.asarray(sim.element_normals)[elements]
+    sizes = np.asarray(sim.element_sizes)[elements]
+    x, p, w = sim.positions, sim.pressure, sim.weights
+    radius = 2.0 * sim.h
+    pressure = np.zeros(len(positions))
+    for k, q in enumerate(positions):
+        r = np.linalg.norm(x - q, axis=1) / radius
+        near = r < 1.0
+        if near.any():
+            weight = w[near] * (1.0 - r[near]) ** 4 * (1.0 + 4.0 * r[near])
+            pressure[k] = np.dot(weight, p[near] + RHO * G * (x[near, 1] - q[1])) / weight.sum()
+    force = -(np.maximum(pressure, 0.0) * sizes)[:, None] * normals
+    lever = positions - sim.bodies["com"][square]
+    return float((lever[:, 0] * force[:, 1] - lever[:, 1] * force[:, 0]).sum())
+
+
 def record_loads(sim, square, duration: float):
     """(time, angle [deg], torque, vertical force, normal and along-face torques) every 5 ms,
     in the state at the output."""
@@ -94,7 +119,8 @@ def fixed(args) -> None:
     print(f"fixed {args.angles[0]:g}°: torque {rows[late, 2].mean():+.4f} N·m/m (hydrostatic {torque:+.4f}), "
           f"vertical force {rows[late, 3].mean():.3f} N/m (hydrostatic {lift:.3f}) over "
           f"{0.5 * args.duration:g}–{args.duration:g} s; of the torque, the element loads' normal parts "
-          f"give {rows[late, 4].mean():+.4f}, their along-face parts {rows[late, 5].mean():+.4f}")
+          f"give {rows[late, 4].mean():+.4f}, their along-face parts {rows[late, 5].mean():+.4f}; "
+          f"the water next to it reads {local_pressure_torque(sim, square):+.4f} at the end")
 
 
 def turn(args) -> None:
@@ -122,14 +148,15 @@ def dropped(args) -> None:
         centre, angle = s.bodies["com"][square], float(s.bodies["rotation"][square])
         _, level = falling.submerged_fraction(float(s.weights.sum()), centre, angle)
         rows.append((s.time, math.degrees(angle) % 90.0, s.body_loads()[1][square], *torque_parts(s, square),
-                     hydrostatic(centre, angle, level)[0]))
+                     hydrostatic(centre, angle, level)[0], local_pressure_torque(s, square)))
 
     sim.run(args.duration, output_interval=0.01, callback=record)
     rows = np.array(rows)
     for t0 in np.arange(0.0, args.duration - 1e-9, 0.5):
         m = rows[(rows[:, 0] > t0) & (rows[:, 0] <= t0 + 0.5)].mean(axis=0)
         print(f"{t0:.1f}–{t0 + 0.5:.1f} s: angle {m[1]:.2f}°, torque {m[2]:+.4f} N·m/m "
-              f"(normal parts {m[3]:+.4f}, along-face parts {m[4]:+.4f}), hydrostatic {m[5]:+.4f}")
+              f"(normal parts {m[3]:+.4f}, along-face parts {m[4]:+.4f}), hydrostatic {m[5]:+.4f}, "
+              f"read by the water next to it {m[6]:+.4f}")
 
 
 def mirror(args) -> None:
