@@ -6,6 +6,7 @@
 use super::super::math::DIM;
 use super::{FluidSolver, Matrix, Vector};
 use crate::config::WallTreatment;
+use rayon::prelude::*;
 
 /// Largest amplification `|M_a⁻¹|_F λ/√DIM` of a particle's renormalisation matrix (1 in the
 /// bulk) at which `M_a⁻¹` is used as it is. On the regular lattice (h = 1.3 Δx, Wendland) a
@@ -75,11 +76,42 @@ fn resolved_share(value: f64, trusted: f64) -> f64 {
 }
 
 impl FluidSolver {
+    /// Smallest eigenvalue τ of `M_a` renormalised in full (see [`TRUSTED_AMPLIFICATION`]).
+    fn trusted_eigenvalue(&self) -> f64 {
+        self.lattice.moment / (TRUSTED_AMPLIFICATION * (DIM as f64).sqrt())
+    }
+
+    /// `M_a⁻¹` when particle a's amplification is within [`TRUSTED_AMPLIFICATION`]:
+    /// `1/|M_a⁻¹|_F` bounds the smallest eigenvalue of `M_a` from below, so all of its
+    /// directions are then resolved.
+    fn trusted_inverse(&self, a: usize, trusted: f64) -> Option<Matrix> {
+        self.grads.inverse[a].filter(|inverse| inverse.norm() * trusted <= 1.0)
+    }
+
+    /// The pseudo-inverse and projector of every particle with β_a > 0 beyond
+    /// [`TRUSTED_AMPLIFICATION`] that resolves some direction, once per prepared state (the
+    /// right-hand side and every element's loads read them; such particles are rare, so the
+    /// list is sparse). Must follow [`FluidSolver::interior_blend`].
+    pub(super) fn prepare_partial_renormalisation(&mut self) {
+        let trusted = self.trusted_eigenvalue();
+        let this = &*self;
+        self.partial = (0..self.blend.len())
+            .into_par_iter()
+            .filter_map(|a| {
+                if this.blend[a] == 0.0 || this.trusted_inverse(a, trusted).is_some() {
+                    return None;
+                }
+                let (inverse, projector) = weighted_pseudo_inverse(&this.grads.moment[a], |v, _| resolved_share(v, trusted));
+                (projector != Matrix::zeros()).then_some((a, inverse, projector))
+            })
+            .collect();
+    }
+
     /// The [`Renormalisation`] of particle a's pressure force when it takes one (consistent
     /// walls, β_a > 0, some direction resolved), else `None`; the caller also requires a wall
-    /// term (Σ_k |G_ak| > 0). `1/|M_a⁻¹|_F` bounds the smallest eigenvalue of `M_a` from
-    /// below, so a particle within [`TRUSTED_AMPLIFICATION`] takes `M_a⁻¹` itself and only the
-    /// others need the eigen-decomposition.
+    /// term (Σ_k |G_ak| > 0). A particle within [`TRUSTED_AMPLIFICATION`] takes `M_a⁻¹`
+    /// itself; the others, the pseudo-inverse of
+    /// [`FluidSolver::prepare_partial_renormalisation`].
     #[inline]
     pub(super) fn renormalisation(&self, a: usize) -> Option<Renormalisation> {
         if self.config.walls != WallTreatment::Consistent {
@@ -89,14 +121,12 @@ impl FluidSolver {
         if weight == 0.0 {
             return None;
         }
-        let trusted = self.lattice.moment / (TRUSTED_AMPLIFICATION * (DIM as f64).sqrt());
-        if let Some(inverse) = self.grads.inverse[a] {
-            if inverse.norm() * trusted <= 1.0 {
-                return Some(Renormalisation { inverse, projector: None, weight });
-            }
+        if let Some(inverse) = self.trusted_inverse(a, self.trusted_eigenvalue()) {
+            return Some(Renormalisation { inverse, projector: None, weight });
         }
-        let (inverse, projector) = weighted_pseudo_inverse(&self.grads.moment[a], |v, _| resolved_share(v, trusted));
-        (projector != Matrix::zeros()).then_some(Renormalisation { inverse, projector: Some(projector), weight })
+        let slot = self.partial.binary_search_by_key(&a, |entry| entry.0).ok()?;
+        let (_, inverse, projector) = self.partial[slot];
+        Some(Renormalisation { inverse, projector: Some(projector), weight })
     }
 }
 

@@ -126,6 +126,9 @@ pub struct FluidSolver {
     lattice: LatticeSums,
     /// Weight of the renormalised pressure force of every particle (consistent walls).
     blend: Vec<f64>,
+    /// (particle, pseudo-inverse, projector) of every particle renormalised along part of its
+    /// directions, sorted by particle (see `renormalisation.rs`).
+    partial: Vec<(usize, Matrix, Matrix)>,
     /// Per (particle, element) slot of the wall list, the direction (towards the wall) along
     /// which the particle's speed relative to the element is measured (see
     /// [`FluidSolver::smooth_approach`]).
@@ -214,6 +217,7 @@ impl FluidSolver {
         Self {
             lattice,
             blend: Vec::new(),
+            partial: Vec::new(),
             approach: Vec::new(),
             config,
             kernel,
@@ -289,6 +293,7 @@ impl FluidSolver {
         self.smooth_approach(&particles.position, elements, wall_pairs);
         if self.config.walls == WallTreatment::Consistent {
             self.interior_blend(&particles.position, pairs, elements, wall_pairs);
+            self.prepare_partial_renormalisation();
             self.wall_shift(particles, elements, wall_pairs, pairs);
         }
     }
