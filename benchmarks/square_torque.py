@@ -1,25 +1,28 @@
-"""Why the floating 500 kg/m³ square of :mod:`floe.falling` turns so slowly towards 45° (issue 5):
+"""Why the floating 500 kg/m³ square of :mod:`floe.falling` turned so slowly towards 45° (issue 5):
 the hydraulic torque on the square held half submerged (centre at the water level, the water
 cut out round it) in the falling-solids column, against the hydrostatic torque of the flat
 water level, ``ρ g ∫ (x − x_c) dA`` over the area below it.
 
+The torque on the square is by default that of the pressures the water reads at its elements
+(``body_torque="pressure"``, see :class:`floe.Scene`); ``--body-torque loads`` takes that of its
+element loads instead, which cancelled the righting moment. Either way the script also prints
+the element loads' torque split into their normal and along-face parts (the renormalisation's
+excess charged to the elements has a part along the face).
+
 ``fixed ANGLE``: held at ANGLE [deg] from the start; prints the torque and vertical force over
-the second half of the run next to the hydrostatic ones, and how much of the torque comes
-from the normal and from the along-face parts of the element loads (the renormalisation's
-excess charged to the elements has a part along the face). ``turn FROM TO``: turned at a
-constant rate from FROM to TO over ``--turn-time`` seconds, then held; prints the torque per
-0.1 s, so that the jump when it stops reads the damping (the torque of the motion) and the
-drift after it the memory of the water next to it. ``dropped``: the falling-solids case
-itself (released 5 cm above the water, tilted 10°); prints per 0.5 s the angle, the torque and
-its parts next to the hydrostatic torque of the flat water level at the square's angle and the
-torque of the pressures the water next to it reads at its elements (:func:`local_pressure_torque`).
-``mirror ANGLE``: lists the particles the
+the second half of the run next to the hydrostatic ones, and the element loads' torque.
+``turn FROM TO``: turned at a constant rate from FROM to TO over ``--turn-time`` seconds, then
+held; prints the torque per 0.1 s, so that the jump when it stops reads the damping (the
+torque of the motion) and the drift after it the memory of the water next to it.
+``dropped``: the falling-solids case itself (released 5 cm above the water, tilted 10°);
+prints per 0.5 s the angle, the torque and the element loads' next to the hydrostatic torque
+of the flat water level at the square's angle. ``mirror ANGLE``: lists the particles the
 cut-out keeps that have no mirror image about the square's vertical axis (at 45° the square
 and the lattice are both mirror-symmetric, and so should be what the cut-out keeps).
 
     python benchmarks/square_torque.py fixed 40 --duration 1.5
     python benchmarks/square_torque.py turn 30 36 --turn-time 0.6 --duration 1.2
-    python benchmarks/square_torque.py dropped --duration 6
+    python benchmarks/square_torque.py dropped --duration 6 [--body-torque loads]
     python benchmarks/square_torque.py mirror 45
 """
 
@@ -70,30 +73,6 @@ def torque_parts(sim, square) -> tuple[float, float]:
     return tuple(float((lever[:, 0] * f[:, 1] - lever[:, 1] * f[:, 0]).sum()) for f in parts)
 
 
-def local_pressure_torque(sim, square) -> float:
-    """Torque about the square's centre of the pressures the water next to it reads at its
-    elements: at each element the mean of the particles' `p + ρ0 g (z − z_k)` within 2 h
-    (weighted as :func:`floe.output.probe_pressures`), clipped at 0 (elements above the water
-    line read less), times `−s_k n_k`. A diagnostic, not the scheme's load: held at 40° it
-    reads 0.088 N·m/m after 1 s against the hydrostatic 0.078."""
-    elements = sim.body_elements(square)
-    positions = np.asarray(sim.element_positions)[elements]
-    normals = np.asarray(sim.element_normals)[elements]
-    sizes = np.asarray(sim.element_sizes)[elements]
-    x, p, w = sim.positions, sim.pressure, sim.weights
-    radius = 2.0 * sim.h
-    pressure = np.zeros(len(positions))
-    for k, q in enumerate(positions):
-        r = np.linalg.norm(x - q, axis=1) / radius
-        near = r < 1.0
-        if near.any():
-            weight = w[near] * (1.0 - r[near]) ** 4 * (1.0 + 4.0 * r[near])
-            pressure[k] = np.dot(weight, p[near] + RHO * G * (x[near, 1] - q[1])) / weight.sum()
-    force = -(np.maximum(pressure, 0.0) * sizes)[:, None] * normals
-    lever = positions - sim.bodies["com"][square]
-    return float((lever[:, 0] * force[:, 1] - lever[:, 1] * force[:, 0]).sum())
-
-
 def record_loads(sim, square, duration: float):
     """(time, angle [deg], torque, vertical force, normal and along-face torques) every 5 ms,
     in the state at the output."""
@@ -108,9 +87,14 @@ def record_loads(sim, square, duration: float):
     return np.array(rows)
 
 
+def options(args) -> dict:
+    """The scene options the command line sets."""
+    return {"wall_fill": args.wall_fill, "body_torque": args.body_torque}
+
+
 def fixed(args) -> None:
     angle = math.radians(args.angles[0])
-    sim, square = scene_with_square(angle, args.dx, wall_fill=args.wall_fill)
+    sim, square = scene_with_square(angle, args.dx, **options(args))
     centre = sim.bodies["com"][square]
     rows = record_loads(sim, square, args.duration)
     late = rows[:, 0] > 0.5 * args.duration
@@ -118,9 +102,8 @@ def fixed(args) -> None:
     torque, lift = hydrostatic(centre, angle, level)
     print(f"fixed {args.angles[0]:g}°: torque {rows[late, 2].mean():+.4f} N·m/m (hydrostatic {torque:+.4f}), "
           f"vertical force {rows[late, 3].mean():.3f} N/m (hydrostatic {lift:.3f}) over "
-          f"{0.5 * args.duration:g}–{args.duration:g} s; of the torque, the element loads' normal parts "
-          f"give {rows[late, 4].mean():+.4f}, their along-face parts {rows[late, 5].mean():+.4f}; "
-          f"the water next to it reads {local_pressure_torque(sim, square):+.4f} at the end")
+          f"{0.5 * args.duration:g}–{args.duration:g} s; the element loads' normal parts give "
+          f"{rows[late, 4].mean():+.4f}, their along-face parts {rows[late, 5].mean():+.4f}")
 
 
 def turn(args) -> None:
@@ -131,7 +114,7 @@ def turn(args) -> None:
     centre = [0.5 * falling.WIDTH, falling.DEPTH]
     rotations = [start + (end - start) * t / args.turn_time for t in times] + [end]
     trajectory = (list(times) + [args.duration + 1.0], [centre] * (len(times) + 1), rotations)
-    sim, square = scene_with_square(start, args.dx, trajectory, wall_fill=args.wall_fill)
+    sim, square = scene_with_square(start, args.dx, trajectory, **options(args))
     rows = record_loads(sim, square, args.duration)
     for t0 in np.arange(0.0, args.duration - 1e-9, 0.1):
         window = (rows[:, 0] > t0) & (rows[:, 0] <= t0 + 0.1)
@@ -140,7 +123,7 @@ def turn(args) -> None:
 
 
 def dropped(args) -> None:
-    scene, square = falling.falling_scene(500.0, args.dx, threads=1, wall_fill=args.wall_fill)
+    scene, square = falling.falling_scene(500.0, args.dx, threads=1, **options(args))
     sim = scene.build()
     rows = []
 
@@ -148,15 +131,15 @@ def dropped(args) -> None:
         centre, angle = s.bodies["com"][square], float(s.bodies["rotation"][square])
         _, level = falling.submerged_fraction(float(s.weights.sum()), centre, angle)
         rows.append((s.time, math.degrees(angle) % 90.0, s.body_loads()[1][square], *torque_parts(s, square),
-                     hydrostatic(centre, angle, level)[0], local_pressure_torque(s, square)))
+                     hydrostatic(centre, angle, level)[0]))
 
     sim.run(args.duration, output_interval=0.01, callback=record)
     rows = np.array(rows)
     for t0 in np.arange(0.0, args.duration - 1e-9, 0.5):
         m = rows[(rows[:, 0] > t0) & (rows[:, 0] <= t0 + 0.5)].mean(axis=0)
         print(f"{t0:.1f}–{t0 + 0.5:.1f} s: angle {m[1]:.2f}°, torque {m[2]:+.4f} N·m/m "
-              f"(normal parts {m[3]:+.4f}, along-face parts {m[4]:+.4f}), hydrostatic {m[5]:+.4f}, "
-              f"read by the water next to it {m[6]:+.4f}")
+              f"(element loads: normal parts {m[3]:+.4f}, along-face parts {m[4]:+.4f}), "
+              f"hydrostatic {m[5]:+.4f}")
 
 
 def mirror(args) -> None:
@@ -179,6 +162,7 @@ def main() -> None:
     parser.add_argument("--duration", type=float, default=1.2)
     parser.add_argument("--turn-time", type=float, default=0.6)
     parser.add_argument("--wall-fill", type=float, default=0.0, help="hole filling F")
+    parser.add_argument("--body-torque", choices=["pressure", "loads"], default="pressure")
     args = parser.parse_args()
     if args.case != "dropped" and not args.angles:
         parser.error(f"{args.case} needs an angle [deg]")

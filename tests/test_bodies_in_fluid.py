@@ -120,3 +120,33 @@ def test_bodies_read_out_and_move_their_elements():
     assert (np.abs(x - state["com"][box]).max(axis=1) > 0.1).all()
     with pytest.raises(ValueError, match="body"):
         sim.body_elements(2)
+
+
+def test_element_readings_are_hydrostatic_under_water_and_dry_above():
+    """What the water reads at the elements of a fixed box held half out of still water
+    (2D, Δx = 0.02 m, 0.3 s): under water every element is wholly wet and reads the
+    hydrostatic pressure of its depth within 1% of ρ0 g H (λ p with λ = 0.974 the bulk
+    lattice moment: the particles' pressure rises by ρ0 g / λ per metre; measured 0.12%);
+    elements more than 2h above the water read nothing (NaN, wetness 0). Hydrostatics:
+    p = ρ0 g (level − z), the level Δx/2 above the top particles."""
+    dx, depth, lam = 0.02, 0.6, 0.974
+    scene = floe.Scene(2, dx, threads=1)
+    scene.add_box_walls([0.0, 0.0], [0.8, 1.0], open_top=True)
+    scene.fill_box([0.0, 0.0], [0.8, depth])
+    box = scene.add_box([0.1, 0.1], [0.4, depth], motion="fixed")
+    sim = scene.build()
+    sim.run(0.3)
+    pressure, wetness = sim.element_readings()
+    assert pressure.shape == wetness.shape == (len(sim.element_sizes),)
+    elements = sim.body_elements(box)
+    z = np.asarray(sim.element_positions)[elements, 1]
+    p, w = pressure[elements], wetness[elements]
+    level = sim.positions[:, 1].max() + 0.5 * dx  # the top particles sit Δx/2 under the surface
+    below = z < level - 2 * sim.h
+    above = z > level + 2 * sim.h
+    assert below.sum() >= 10 and above.sum() >= 10
+    assert (w[below] == 1.0).all()
+    error = np.abs(lam * p[below] - RHO * G * (level - z[below])) / (RHO * G * depth)
+    print(f"\nunder water: largest error {error.max():.2%} of ρ0 g H")
+    assert error.max() < 0.01
+    assert np.isnan(p[above]).all() and (w[above] == 0.0).all()

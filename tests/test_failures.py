@@ -118,6 +118,7 @@ def test_bad_wall_options(option, value):
         ("kernel", "Wendland"),
         ("riemann", None),
         ("walls", "ghost"),
+        ("body_torque", "elements"),
     ],
 )
 def test_bad_option_strings(option, value):

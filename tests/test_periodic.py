@@ -142,12 +142,15 @@ def test_film_between_two_bodies_keeps_the_momentum_of_fluid_and_bodies():
     raw = [forces[sim.body_elements(b)].sum(axis=0) for b in (left, right)]
     film = max(np.abs(closed[b] - raw[i]).max() for i, b in enumerate((left, right)))
     total0 = momentum()
+    start = sim.bodies["com"][right][0]
     sim.steps(300)
     drift = np.abs(momentum() - total0).max() / np.abs(total0).max()
     print(f"\nfilm share of the load {film:.3e} N/m, momentum drift {drift:.2e}, right disc at "
           f"{sim.bodies['com'][right]}")
     assert film > 1e-3 * np.abs(raw[0]).max()
-    assert sim.bodies["velocity"][right][0] > 0.05  # it was pushed
+    # It was pushed (by 43 mm; its velocity swings between 0.005 and 0.37 m/s as the discs
+    # bounce and spin, so it is its way along x that is checked).
+    assert sim.bodies["com"][right][0] - start > 0.02
     assert drift < 1e-10
 
 
@@ -174,8 +177,8 @@ def test_bodies_collide_across_the_periodic_boundary_as_inside_the_period():
     discs touch at x = 0 ≡ 0.4 m) move as they do meeting in the middle (translation
     invariance): after 300 steps their positions (as nearest images), velocities and angular
     velocities agree within 1e-9 (m, m/s, rad/s; the runs differ by the order of the sums
-    only), and the right disc was pushed, so the contact and the film acted across the
-    boundary."""
+    only), and the right disc was pushed at least Δx along x, so the contact and the film
+    acted across the boundary."""
     runs = []
     for shift in (0.0, 0.2):
         sim, left, right = two_discs_in_a_periodic_box(shift)
@@ -188,7 +191,7 @@ def test_bodies_collide_across_the_periodic_boundary_as_inside_the_period():
     gap[:, 0] -= 0.4 * np.round(gap[:, 0] / 0.4)
     difference = max(np.abs(gap).max(), np.abs(u1 - u0).max(), np.abs(w1 - w0).max())
     print(f"\nright disc {u0[1]} m/s inside, {u1[1]} across; largest difference {difference:.1e}")
-    assert u0[1][0] > 0.05
+    assert x0[1][0] - 0.262 > 0.02  # pushed along x from its start (see the film test)
     assert difference < 1e-9
 
 

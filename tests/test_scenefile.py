@@ -58,6 +58,7 @@ FLUID_OPTIONS_2D = dict(
     limiter="van_leer", gradient="plain", riemann="exact", cfl=0.4, gravity=[0.5, -9.7],
     threads=1, domain=([-0.5, -0.5], [1.0, 1.0]), wall_reconstruction=0.25, wall_contact=0.01,
     wall_shift=0.05, wall_fill=0.1, walls="conservative", gamma_floor=0.55, periodic={"x": (0.0, 0.4)},
+    body_torque="loads",
 )
 
 

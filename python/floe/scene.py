@@ -18,6 +18,7 @@ GRADIENTS = {"renormalised", "plain"}
 RIEMANN = {"linearised", "exact"}
 TRANSPORT = {"lagrangian", "eulerian"}
 WALLS = {"consistent", "fraction", "conservative"}
+BODY_TORQUES = {"pressure", "loads"}
 # The contact-solver settings (see floe.BodyScene); a fluid scene keeps their defaults.
 CONTACT_SETTINGS = ("restitution_threshold", "max_iterations", "tolerance", "correction_fraction", "slop",
                     "max_correction", "correction_iterations", "skin", "steps_per_contact")
@@ -84,6 +85,13 @@ class Scene(BodyBuilder, SceneFileMixin):
         supports long. Bodies touch across a periodic boundary as anywhere else (a body
         shorter than half the period meets the nearest image of another; one as long as the
         period, such as a floor, meets the others where they are).
+    body_torque : where a body's hydraulic torque comes from: ``"pressure"`` (default) the
+        pressures the water reads at its surface elements (the Shepard mean of the particles'
+        pressures brought hydrostatically to each element, weighted by how wet the element is),
+        or ``"loads"`` the elements' fluid loads, which spread each particle's load over the
+        surface in a way that does not follow the water (a floating square then barely feels
+        its righting moment). The force is the exact momentum exchange with the fluid either
+        way.
     """
 
     @recorded
@@ -112,6 +120,7 @@ class Scene(BodyBuilder, SceneFileMixin):
         walls: str = "consistent",
         gamma_floor: float = 0.6,
         periodic=None,
+        body_torque: str = "pressure",
     ):
         if isinstance(dim, bool) or dim not in (2, 3):
             raise ValueError(f"dim must be 2 or 3, got {dim!r}")
@@ -153,6 +162,7 @@ class Scene(BodyBuilder, SceneFileMixin):
             walls=choice("walls", walls, WALLS),
             gamma_floor=real("gamma_floor", gamma_floor, 1e-3, 1.0),
             periodic=None if periodic is None else periodic_axes(periodic, dim),
+            body_torque=choice("body_torque", body_torque, BODY_TORQUES),
         )
         cls = _core.Scene2D if dim == 2 else _core.Scene3D
         self._core = cls(self.dx)

@@ -234,6 +234,17 @@ class Simulation(CheckpointMixin):
         that part."""
         return self._core.element_pressures()
 
+    def element_readings(self) -> tuple[np.ndarray, np.ndarray]:
+        """(pressure, wetness), each (elements,), that the water reads at every wall element in
+        the current state: the Shepard mean of the nearby particles' pressures brought
+        hydrostatically to the element [Pa] (NaN where no particle is within reach), and how
+        wet the element is (the particles' kernel sum over 0.35, capped at 1: about 1 under
+        water, falling to 0 above the water line). Unlike :meth:`element_pressures`, a local
+        reading, and the pressures whose torque a body feels with ``Scene(body_torque=
+        "pressure")`` (the default): ``-λ · wetness · pressure · size · normal`` per element,
+        with λ the scheme's bulk lattice moment (0.974 in 2D, 0.979 in 3D at h = 1.3 Δx)."""
+        return self._core.element_readings()
+
     def element_forces(self) -> np.ndarray:
         """(elements, dim) force of the fluid on every wall element in the current state [N, or
         N/m in 2D]: summed over a wall's elements it is that wall's force in :meth:`wall_loads`,

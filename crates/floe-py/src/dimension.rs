@@ -9,7 +9,7 @@ macro_rules! dimension_bindings {
             use floe_math::$d::{vector_from_slice, Vector, DIM};
             use floe_sph::$d::elements::Elements;
             use floe_sph::$d::periodic::Periodicity;
-            use floe_sph::{GradientKind, KernelKind, Limiter, Order, RiemannKind, Transport, WallTreatment};
+            use floe_sph::{BodyTorque, GradientKind, KernelKind, Limiter, Order, RiemannKind, Transport, WallTreatment};
             use floe_step::$d::{SceneBuilder, Simulation};
             use numpy::{PyArray1, PyArray2, PyReadonlyArray1, PyReadonlyArray2};
             use pyo3::exceptions::PyValueError;
@@ -57,7 +57,7 @@ macro_rules! dimension_bindings {
 
                 /// Sets every option at once (strings for the choices; `c0 = None` is automatic).
                 #[allow(clippy::too_many_arguments)]
-                #[pyo3(signature = (*, h_factor, kernel, c0, rho0, gamma, order, limiter, gradient, riemann, cfl, gravity, threads, domain, wall_reconstruction = 0.5, wall_contact = 0.1, wall_shift = 0.1, wall_fill = 0.0, walls = "consistent", gamma_floor = 0.6, periodic = None))]
+                #[pyo3(signature = (*, h_factor, kernel, c0, rho0, gamma, order, limiter, gradient, riemann, cfl, gravity, threads, domain, wall_reconstruction = 0.5, wall_contact = 0.1, wall_shift = 0.1, wall_fill = 0.0, walls = "consistent", gamma_floor = 0.6, periodic = None, body_torque = "pressure"))]
                 fn configure(
                     &mut self,
                     h_factor: f64,
@@ -80,6 +80,7 @@ macro_rules! dimension_bindings {
                     walls: &str,
                     gamma_floor: f64,
                     periodic: Option<Vec<Option<(f64, f64)>>>,
+                    body_torque: &str,
                 ) -> PyResult<()> {
                     let periodic = Periodicity::new(crate::convert::periodic_ranges::<DIM>(periodic)?)
                         .map_err(PyValueError::new_err)?;
@@ -130,6 +131,11 @@ macro_rules! dimension_bindings {
                         w => return Err(PyValueError::new_err(format!("walls must be 'consistent', 'fraction' or 'conservative', got {w:?}"))),
                     };
                     c.gamma_floor = gamma_floor;
+                    c.body_torque = match body_torque {
+                        "pressure" => BodyTorque::PressureReading,
+                        "loads" => BodyTorque::ElementLoads,
+                        t => return Err(PyValueError::new_err(format!("body_torque must be 'pressure' or 'loads', got {t:?}"))),
+                    };
                     b.c0 = c0;
                     b.gravity = gravity;
                     b.threads = threads;
@@ -518,6 +524,15 @@ macro_rules! dimension_bindings {
                     let sim = &mut self.inner;
                     let p = py.detach(|| sim.element_pressures());
                     PyArray1::from_vec(py, p)
+                }
+                /// (pressure, wetness) the water reads at every element in the current state
+                /// (pressure NaN, wetness 0 where no particle is in reach).
+                fn element_readings<'py>(&mut self, py: Python<'py>) -> (Bound<'py, PyArray1<f64>>, Bound<'py, PyArray1<f64>>) {
+                    let sim = &mut self.inner;
+                    let readings = py.detach(|| sim.element_readings());
+                    let pressure = readings.iter().map(|r| r.map_or(f64::NAN, |r| r.pressure)).collect();
+                    let wetness = readings.iter().map(|r| r.map_or(0.0, |r| r.wetness())).collect();
+                    (PyArray1::from_vec(py, pressure), PyArray1::from_vec(py, wetness))
                 }
                 /// Force (elements, dim) of the fluid on every element in the current state.
                 fn element_forces<'py>(&mut self, py: Python<'py>) -> PyResult<Bound<'py, PyArray2<f64>>> {

@@ -71,6 +71,20 @@ pub enum WallTreatment {
     Conservative,
 }
 
+/// Where a body's hydraulic torque comes from (its force is always `−Σ_k L_k`, the exact
+/// momentum exchange with the fluid through its elements).
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum BodyTorque {
+    /// The torque of the pressures the water reads at the body's elements (default; see
+    /// floe-step's `element_pressure`): the consistent walls spread each particle's load over
+    /// its elements in a way that does not follow the water, which cancelled the righting
+    /// moment of a floating square.
+    PressureReading,
+    /// The torque of the elements' fluid loads, `Σ_k (x_k − x_c) × (−L_k)` (3.74, 4.9), which
+    /// with the momentum exchange keeps the angular momentum the fluid and body trade exact.
+    ElementLoads,
+}
+
 /// Transport velocity `u0` of a particle group (thesis §3.9).
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
 pub enum Transport {
@@ -136,12 +150,15 @@ pub struct FluidConfig {
     /// next to walls. 0 (the default) switches it off. With F = 0.15 the dropped 500 kg/m³
     /// square of the falling-solids case (Δx = a/10) keeps 0.491 of its area under water over
     /// 5.5–6 s (Archimedes: 0.5; `wall_shift` alone leaves 0.458; 0.497 since the partial
-    /// renormalisation of ill-conditioned particles), but it then stops short of its 45°
-    /// (39.2–40.5° at 6 s, 41.3° at 9 s, against 42.6° at 6 s without; README, "Not yet
+    /// renormalisation of ill-conditioned particles), but with the element loads' torque
+    /// ([`BodyTorque::ElementLoads`]) it then stopped short of its 45° (39.2–40.5° at 6 s), and
+    /// with the pressure-read torque one run gave 44.9° but 0.484 under water (README, "Not yet
     /// right"): not yet the default.
     pub wall_fill: f64,
     /// Wall treatment.
     pub walls: WallTreatment,
+    /// Where the hydraulic torque on a body comes from.
+    pub body_torque: BodyTorque,
     /// Smallest fluid fraction the consistent treatment divides by (METHOD-NOTES §11: 0.6;
     /// without it dividing by γ doubles the wall stiffness and particles crossed at K = 1).
     pub gamma_floor: f64,
@@ -169,6 +186,7 @@ impl FluidConfig {
             wall_shift: 0.1,
             wall_fill: 0.0,
             walls: WallTreatment::Consistent,
+            body_torque: BodyTorque::PressureReading,
             gamma_floor: 0.6,
         }
     }

@@ -19,7 +19,9 @@ pub mod eos;
 pub mod limiter;
 pub mod riemann;
 
-pub use config::{FluidConfig, GradientKind, KernelKind, Limiter, Order, RiemannKind, Transport, WallTreatment};
+pub use config::{
+    BodyTorque, FluidConfig, GradientKind, KernelKind, Limiter, Order, RiemannKind, Transport, WallTreatment,
+};
 pub use eos::Tait;
 
 /// Modules compiled once per dimension, from the same files.

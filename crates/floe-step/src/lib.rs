@@ -22,6 +22,8 @@ macro_rules! dimension_modules {
         pub mod dem;
         #[path = "../shared/dem_presets.rs"]
         pub mod dem_presets;
+        #[path = "../shared/element_pressure.rs"]
+        pub mod element_pressure;
         #[path = "../shared/fill.rs"]
         pub mod fill;
         #[path = "../shared/film.rs"]

@@ -48,9 +48,12 @@
 use super::body::bodies::Load;
 use super::body::math::moment;
 use super::coupling::BodyCoupling;
-use super::math::Vector;
+use super::element_pressure::{pressure_torque, read_elements, Reading};
+use super::math::{AngularVector, Vector};
+use floe_sph::BodyTorque;
 use super::sph::elements::Elements;
 use super::sph::neighbours::NeighbourList;
+use super::sph::particles::Particles;
 use super::sph::rhs::FluidSolver;
 use rayon::prelude::*;
 
@@ -119,67 +122,35 @@ fn facing_gap(
     })
 }
 
-/// Shepard mean of the pressures of the particles `near` a body element at `xk`, brought
-/// hydrostatically to it, `Σ_a ω_a W_ka (P_a + ρ0 g·(x_k − x_a)) / Σ_a ω_a W_ka`; None when no
-/// particle is in reach.
-fn shepard_pressure(solver: &FluidSolver, positions: &[Vector], volumes: &[f64], xk: &Vector, near: &[u32]) -> Option<f64> {
-    let (mut sum, mut weight) = (0.0, 0.0);
-    let rho_g = solver.gravity * solver.eos.rho0;
-    for &a in near {
-        let a = a as usize;
-        let d = solver.periodic.nearest(xk - positions[a]);
-        let w = volumes[a] * solver.kernel.value(d.norm());
-        sum += w * (solver.prims.pressure[a] + rho_g.dot(&d));
-        weight += w;
-    }
-    (weight > 0.0).then(|| sum / weight)
-}
-
-/// The film pressures of the elements in `rows` (one body): the Shepard pressure of each
+/// The film pressures of the elements of one body (from element `first` on, whose
+/// [`Reading`]s are `readings`, at least one of them Some): the Shepard pressure of each
 /// element with particles in reach, and for the others that of the nearest element that has
 /// some, brought hydrostatically to it (a film continues the pressure of the water it opens
-/// into); None for a dry body.
-fn film_pressures(
-    solver: &FluidSolver,
-    elements: &Elements,
-    first: usize,
-    rows: std::ops::Range<usize>,
-    positions: &[Vector],
-    volumes: &[f64],
-    near_particles: &NeighbourList,
-) -> Option<Vec<f64>> {
-    let readings: Vec<Option<f64>> = rows
-        .clone()
-        .into_par_iter()
-        .map(|row| shepard_pressure(solver, positions, volumes, &elements.position[first + row], near_particles.of(row)))
-        .collect();
+/// into).
+fn film_pressures(elements: &Elements, solver: &FluidSolver, first: usize, readings: &[Option<Reading>]) -> Vec<f64> {
     let wetted: Vec<usize> = (0..readings.len()).filter(|&i| readings[i].is_some()).collect();
-    if wetted.is_empty() {
-        return None;
-    }
     let rho_g = solver.gravity * solver.eos.rho0;
-    let position = |i: usize| elements.position[first + rows.start + i];
-    Some(
-        (0..readings.len())
+    let position = |i: usize| elements.position[first + i];
+    (0..readings.len())
             .into_par_iter()
-            .map(|i| {
-                readings[i].unwrap_or_else(|| {
+            .map(|i| match readings[i] {
+                Some(r) => r.pressure,
+                None => {
                     let offset = |j: usize| solver.periodic.nearest(position(i) - position(j));
                     let source = *wetted
                         .iter()
                         .min_by(|&&a, &&b| offset(a).norm_squared().total_cmp(&offset(b).norm_squared()))
                         .expect("wetted is not empty");
-                    readings[source].expect("wetted") + rho_g.dot(&offset(source))
-                })
+                    readings[source].expect("wetted").pressure + rho_g.dot(&offset(source))
+                }
             })
-            .collect(),
-    )
+            .collect()
 }
 
 /// Applies the film closure to the momentum rates `rates` the body elements give the fluid
 /// (element `coupling.first_element + i` in row i, as are the rows of `near_particles`, the
 /// particles within reach of every body element, and of `near_elements`, the scene elements
-/// within reach), of the state at `positions`/`volumes` the solver was last evaluated at;
+/// within reach), of the state `particles` the solver was last evaluated at;
 /// returns the bodies' loads (hydraulic plus film, 3.74 and 4.9).
 ///
 /// A body with an element in a film (weight `W`, the largest [`film_weight`] of its
@@ -190,13 +161,17 @@ fn film_pressures(
 /// difference from `L_k` goes to the surface that element faces, or, for an element facing
 /// nothing, to the surface most of the body's film faces (a wall takes it like a contact
 /// force), at the element.
+///
+/// With [`BodyTorque::PressureReading`] (the default) a wet body's own hydraulic torque is then
+/// that of the pressures read at its elements ([`pressure_torque`]; an element in a film is
+/// wet to its film weight at least, at its film pressure), not that of its loads; the torques
+/// of the film reactions on the surfaces facing it are added as before.
 #[allow(clippy::too_many_arguments)]
 pub fn closed_hydraulic_loads(
     coupling: &BodyCoupling,
     elements: &Elements,
     solver: &FluidSolver,
-    positions: &[Vector],
-    volumes: &[f64],
+    particles: &Particles,
     near_particles: &NeighbourList,
     near_elements: &NeighbourList,
     mut rates: Vec<Vector>,
@@ -211,39 +186,59 @@ pub fn closed_hydraulic_loads(
                 .filter(|(w, _)| *w > 0.0)
         })
         .collect();
+    let readings = read_elements(solver, particles, elements, coupling.elements(), near_particles);
     let lambda = solver.lattice_moment();
+    let read_torque = solver.config.body_torque == BodyTorque::PressureReading;
+    let mut torques: Vec<Option<AngularVector>> = vec![None; coupling.bodies.len()];
     let mut reactions = Vec::new();
-    for range in &coupling.element_ranges {
+    for (body, range) in coupling.element_ranges.iter().enumerate() {
         let rows = range.start - first..range.end - first;
+        let body_readings = &readings[rows.clone()];
+        if body_readings.iter().all(Option::is_none) {
+            continue; // a dry body: no water for a film to open into, no pressure to read
+        }
         let in_film = &gaps[rows.clone()];
         let blend = in_film.iter().flatten().map(|(w, _)| *w).fold(0.0, f64::max);
-        if blend == 0.0 {
-            continue;
-        }
-        let Some(pressures) = film_pressures(solver, elements, first, rows.clone(), positions, volumes, near_particles)
-        else {
-            continue; // a dry body: no water for a film to open into
-        };
-        // The surface most of the film faces (None: a wall), for the elements facing nothing.
-        let mut weights: Vec<(Option<usize>, f64)> = Vec::new();
-        for (w, other) in in_film.iter().flatten() {
-            match weights.iter_mut().find(|(o, _)| o == other) {
-                Some(entry) => entry.1 += w,
-                None => weights.push((*other, *w)),
+        let pressures = (blend > 0.0).then(|| film_pressures(elements, solver, range.start, body_readings));
+        if let Some(pressures) = &pressures {
+            // The surface most of the film faces (None: a wall), for the elements facing nothing.
+            let mut weights: Vec<(Option<usize>, f64)> = Vec::new();
+            for (w, other) in in_film.iter().flatten() {
+                match weights.iter_mut().find(|(o, _)| o == other) {
+                    Some(entry) => entry.1 += w,
+                    None => weights.push((*other, *w)),
+                }
+            }
+            let principal = weights.iter().max_by(|a, b| a.1.total_cmp(&b.1)).and_then(|(o, _)| *o);
+            for (i, row) in rows.clone().enumerate() {
+                let k = first + row;
+                let read = elements.normal[k] * (lambda * pressures[i] * elements.size[k]);
+                let correction = (read - rates[row]) * blend;
+                rates[row] += correction;
+                if let Some(facing) = gaps[row].map_or(principal, |(_, other)| other) {
+                    reactions.push(Reaction { body: facing, force: correction, point: elements.position[k] });
+                }
             }
         }
-        let principal = weights.iter().max_by(|a, b| a.1.total_cmp(&b.1)).and_then(|(o, _)| *o);
-        for (i, row) in rows.enumerate() {
-            let k = first + row;
-            let read = elements.normal[k] * (lambda * pressures[i] * elements.size[k]);
-            let correction = (read - rates[row]) * blend;
-            rates[row] += correction;
-            if let Some(facing) = gaps[row].map_or(principal, |(_, other)| other) {
-                reactions.push(Reaction { body: facing, force: correction, point: elements.position[k] });
-            }
+        if read_torque {
+            // An element in a film is wet to its film weight, at the film pressure.
+            let wet_pressures = body_readings.iter().zip(in_film).enumerate().map(|(i, (reading, film))| {
+                let wetness = reading.map_or(0.0, |r| r.wetness());
+                match &pressures {
+                    Some(p) => (p[i], wetness.max(film.map_or(0.0, |(w, _)| w))),
+                    None => (reading.map_or(0.0, |r| r.pressure), wetness),
+                }
+            });
+            let com = coupling.bodies.bodies[body].state.com;
+            torques[body] = Some(pressure_torque(elements, range.clone(), &com, lambda, wet_pressures));
         }
     }
     let mut loads = coupling.hydraulic_loads(elements, &rates);
+    for (load, torque) in loads.iter_mut().zip(torques) {
+        if let Some(torque) = torque {
+            load.torque = torque;
+        }
+    }
     for r in reactions {
         let com = coupling.bodies.bodies[r.body].state.com;
         loads[r.body].force += r.force;

@@ -330,8 +330,7 @@ impl Simulation {
                     c,
                     &self.elements,
                     &self.solver,
-                    &state.position,
-                    &state.volume,
+                    state,
                     &self.body_element_pairs,
                     &self.body_facing,
                     rates,
@@ -750,6 +749,21 @@ impl Simulation {
     pub fn element_pressures(&mut self) -> Vec<f64> {
         let loads = self.element_loads();
         loads.iter().enumerate().map(|(k, l)| l.dot(&self.elements.normal[k]) / self.elements.size[k]).collect()
+    }
+
+    /// What the water reads at every element in the current state (see `element_pressure`):
+    /// the Shepard mean of the nearby particles' pressures brought hydrostatically to the
+    /// element and their kernel sum (its wetness over `WET_KERNEL_SUM`); None where no particle
+    /// is in reach. Unlike [`Simulation::element_pressures`] a local reading: the pressures
+    /// that give the bodies their hydraulic torque by default.
+    pub fn element_readings(&mut self) -> Vec<Option<super::element_pressure::Reading>> {
+        self.with_own_lists(|sim| {
+            sim.evaluate(None);
+            let radius = sim.list_radius();
+            let grid = sim.grid(&sim.particles.position);
+            let near = NeighbourList::build(&sim.elements.position, &sim.particles.position, &grid, radius, false);
+            super::element_pressure::read_elements(&sim.solver, &sim.particles, &sim.elements, 0..sim.elements.len(), &near)
+        })
     }
 
     /// Force of the fluid on every element: the opposite of the momentum the element gives the
