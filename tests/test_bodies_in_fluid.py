@@ -56,9 +56,11 @@ def late_mean_load(sim, body, duration):
 @pytest.mark.parametrize("shape", ["box", "disc"])
 def test_fixed_body_in_still_water_feels_the_buoyancy_2d(shape):
     """2D at H/40, 1 s, averaged over the second half: vertical force = ρ0 g V within 0.5%
-    (issue 3's bound; issue 5 asks 1%; measured 1.0030 box, 0.9984 disc), horizontal force and
-    torque about the centre under 1% of ρ0 g V (times the size for the torque). The fluid the
-    scene cuts out leaves the body's own volume free to within half a particle's."""
+    (issue 3's bound; issue 5 asks 1%; measured 1.0030 box, 1.0021 disc), horizontal force and
+    torque about the centre under 1% of ρ0 g V (times the size for the torque; that of the
+    pressures read at the elements, the default, measured −5e-15 for the box and 0 for the disc,
+    whose normals all pass through its centre). The fluid the scene cuts out leaves the body's
+    own volume free to within half a particle's."""
     sim, body, centre, volume, size = tank_with_fixed_body(2, shape, 40)
     free = 1.0 - sim.n_particles * sim.weights.mean()
     buoyancy = RHO * G * volume

@@ -231,7 +231,7 @@ class Simulation(CheckpointMixin):
         up and 6.8 N/m sideways from the pressures, 50.4 N/m up and 0.03 N/m sideways in
         full); take forces from
         :meth:`element_forces`, :meth:`wall_loads` and the body time series, which include
-        that part."""
+        that part, and local pressures from :meth:`element_readings`."""
         return self._core.element_pressures()
 
     def element_readings(self) -> tuple[np.ndarray, np.ndarray]:

@@ -50,11 +50,11 @@ use super::body::math::moment;
 use super::coupling::BodyCoupling;
 use super::element_pressure::{pressure_torque, read_elements, Reading};
 use super::math::{AngularVector, Vector};
-use floe_sph::BodyTorque;
 use super::sph::elements::Elements;
 use super::sph::neighbours::NeighbourList;
 use super::sph::particles::Particles;
 use super::sph::rhs::FluidSolver;
+use floe_sph::BodyTorque;
 use rayon::prelude::*;
 
 /// Gap (in Δx) up to which a body element takes the film pressure entirely: the particles,
@@ -132,19 +132,19 @@ fn film_pressures(elements: &Elements, solver: &FluidSolver, first: usize, readi
     let rho_g = solver.gravity * solver.eos.rho0;
     let position = |i: usize| elements.position[first + i];
     (0..readings.len())
-            .into_par_iter()
-            .map(|i| match readings[i] {
-                Some(r) => r.pressure,
-                None => {
-                    let offset = |j: usize| solver.periodic.nearest(position(i) - position(j));
-                    let source = *wetted
-                        .iter()
-                        .min_by(|&&a, &&b| offset(a).norm_squared().total_cmp(&offset(b).norm_squared()))
-                        .expect("wetted is not empty");
-                    readings[source].expect("wetted").pressure + rho_g.dot(&offset(source))
-                }
-            })
-            .collect()
+        .into_par_iter()
+        .map(|i| match readings[i] {
+            Some(r) => r.pressure,
+            None => {
+                let offset = |j: usize| solver.periodic.nearest(position(i) - position(j));
+                let source = *wetted
+                    .iter()
+                    .min_by(|&&a, &&b| offset(a).norm_squared().total_cmp(&offset(b).norm_squared()))
+                    .expect("wetted is not empty");
+                readings[source].expect("wetted").pressure + rho_g.dot(&offset(source))
+            }
+        })
+        .collect()
 }
 
 /// Applies the film closure to the momentum rates `rates` the body elements give the fluid
