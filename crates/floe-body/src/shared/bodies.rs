@@ -137,8 +137,12 @@ impl BodySet {
                 Motion::Fixed => {}
                 Motion::Trajectory(path) => {
                     let k = path.sample(time);
-                    body.state =
-                        BodyState { com: k.com, rotation: k.rotation, velocity: k.velocity, angular_velocity: k.angular_velocity };
+                    body.state = BodyState {
+                        com: k.com,
+                        rotation: k.rotation,
+                        velocity: k.velocity,
+                        angular_velocity: k.angular_velocity,
+                    };
                 }
                 Motion::Kinematic { .. } | Motion::Dynamic => {
                     let (acc, alpha) = body.accelerations(&force, &torque);
@@ -146,7 +150,11 @@ impl BodySet {
                     let euler_rotation = integrate_rotation(&s.rotation, &s.angular_velocity, dt);
                     body.state = BodyState {
                         com: start.com * a + (s.com + s.velocity * dt) * b,
-                        rotation: if a == 0.0 { euler_rotation } else { combine_rotations(a, &start.rotation, b, &euler_rotation) },
+                        rotation: if a == 0.0 {
+                            euler_rotation
+                        } else {
+                            combine_rotations(a, &start.rotation, b, &euler_rotation)
+                        },
                         velocity: start.velocity * a + (s.velocity + acc * dt) * b,
                         angular_velocity: start.angular_velocity * a + (s.angular_velocity + alpha * dt) * b,
                     };

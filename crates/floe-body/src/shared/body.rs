@@ -2,8 +2,9 @@
 
 use super::mass::MassProperties;
 use super::math::{
-    angular_cross, angular_dot, angular_zero, gyroscopic, inertia_apply, inertia_solve_locked, lock_angular, moment,
-    inertia_inverse, isotropic_scalar, world_inertia, AngularInertia, AngularVector, Rotation, Vector, ANGULAR_DIM, DIM,
+    angular_cross, angular_dot, angular_zero, gyroscopic, inertia_apply, inertia_inverse, inertia_solve_locked,
+    isotropic_scalar, lock_angular, moment, world_inertia, AngularInertia, AngularVector, Rotation, Vector,
+    ANGULAR_DIM, DIM,
 };
 use super::motion::Motion;
 use super::parry::math::Pose;
@@ -103,7 +104,12 @@ impl RigidBody {
                 if motion != Motion::Fixed {
                     return Err(format!("{:?} has no volume: it can only be a fixed wall", shape.shape()));
                 }
-                MassProperties { volume: 0.0, mass: 0.0, local_com: Vector::zeros(), inertia: AngularInertia::default() }
+                MassProperties {
+                    volume: 0.0,
+                    mass: 0.0,
+                    local_com: Vector::zeros(),
+                    inertia: AngularInertia::default(),
+                }
             }
         };
         if !origin.iter().all(|c| c.is_finite()) {
@@ -196,7 +202,8 @@ impl RigidBody {
             return (Vector::zeros(), angular_zero());
         }
         let w = self.state.angular_velocity;
-        let rhs = if self.isotropic_inverse.is_some() { *torque } else { torque - gyroscopic(&self.world_inertia(), &w) };
+        let rhs =
+            if self.isotropic_inverse.is_some() { *torque } else { torque - gyroscopic(&self.world_inertia(), &w) };
         (self.locks.linear(&(force / self.mass())), self.solve_angular(&rhs))
     }
 

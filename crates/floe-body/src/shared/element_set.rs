@@ -105,7 +105,8 @@ impl BodyShape {
             return Err(format!("the element spacing {spacing} is larger than the body (its size is {size})"));
         }
         // Surface of the bounding box over spacing^(d−1): 2(e_x + e_y) / s, 2(e_x e_y + …) / s².
-        let faces: f64 = (0..DIM).map(|k| (0..DIM).filter(|&j| j != k).map(|j| extent[j] / spacing).product::<f64>()).sum();
+        let faces: f64 =
+            (0..DIM).map(|k| (0..DIM).filter(|&j| j != k).map(|j| extent[j] / spacing).product::<f64>()).sum();
         if 2.0 * faces > MAX_ELEMENTS {
             return Err(format!("the element spacing {spacing} would give more than {MAX_ELEMENTS:e} elements"));
         }

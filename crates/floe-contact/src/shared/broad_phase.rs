@@ -469,7 +469,8 @@ impl Grid {
             let base = b.index(lo);
             let len = (hi[0] - lo[0]) as usize + 1;
             let n1 = (hi[1] - lo[1]) as usize + 1;
-            let (n2, stride2) = if DIM > 2 { ((hi[DIM - 1] - lo[DIM - 1]) as usize + 1, b.strides[DIM - 1]) } else { (1, 0) };
+            let (n2, stride2) =
+                if DIM > 2 { ((hi[DIM - 1] - lo[DIM - 1]) as usize + 1, b.strides[DIM - 1]) } else { (1, 0) };
             for i2 in 0..n2 {
                 for i1 in 0..n1 {
                     let first = base + i1 * b.strides[1] + i2 * stride2;
@@ -629,13 +630,7 @@ impl Grid {
 
     /// Appends the pairs between the boxes `large` (not in the grid) and the small boxes to
     /// `out`, unsorted but in a deterministic order.
-    fn large_pairs(
-        &self,
-        boxes: &[Aabb],
-        large: &[u32],
-        chunks: &mut Vec<Vec<(u32, u32)>>,
-        out: &mut Vec<(u32, u32)>,
-    ) {
+    fn large_pairs(&self, boxes: &[Aabb], large: &[u32], chunks: &mut Vec<Vec<(u32, u32)>>, out: &mut Vec<(u32, u32)>) {
         let n_chunks = large.len().div_ceil(LARGE_CHUNK);
         if chunks.len() < n_chunks {
             chunks.resize_with(n_chunks, Vec::new);
@@ -1067,7 +1062,9 @@ mod tests {
         // Two clusters far apart and a few far outliers: the dense grid would be huge.
         let mut boxes = equal_spheres(1000, 4);
         let offset = 1e6;
-        boxes.extend(equal_spheres(1000, 5).iter().map(|b| Aabb::new(b.mins.add_scalar(offset), b.maxs.add_scalar(offset))));
+        boxes.extend(
+            equal_spheres(1000, 5).iter().map(|b| Aabb::new(b.mins.add_scalar(offset), b.maxs.add_scalar(offset))),
+        );
         boxes.push(ball(Vector::repeat(1e15), 0.5));
         boxes.push(ball(Vector::repeat(1e15 + 0.5), 0.5));
         boxes.push(ball(Vector::repeat(-1e300), 0.5));
@@ -1162,7 +1159,9 @@ mod tests {
             wall.maxs[0] = x;
             walled.push(wall);
         }
-        for (name, boxes) in [("packed", packed), ("packed, shuffled", shuffled), ("random", random), ("walled", walled)] {
+        for (name, boxes) in
+            [("packed", packed), ("packed, shuffled", shuffled), ("random", random), ("walled", walled)]
+        {
             let mut bp = BroadPhase::new();
             let mut pairs = Vec::new();
             bp.candidate_pairs(&boxes, &mut pairs);
@@ -1186,4 +1185,3 @@ mod tests {
         }
     }
 }
-

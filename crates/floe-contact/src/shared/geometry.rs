@@ -133,8 +133,8 @@ pub fn manifold_contacts(
         out.extend(ball_ball(&a.state.com, ra, &b.state.com, rb, prediction));
         return;
     }
-    let ball_and_plane = (a.shape.ball_radius().is_some() && is_half_space(b))
-        || (is_half_space(a) && b.shape.ball_radius().is_some());
+    let ball_and_plane =
+        (a.shape.ball_radius().is_some() && is_half_space(b)) || (is_half_space(a) && b.shape.ball_radius().is_some());
     if let Some(found) = super::round_pairs::round_pair_contact(a, b, prediction) {
         out.extend(found);
         return;
@@ -193,9 +193,9 @@ pub fn manifold_contacts(
 
 #[cfg(test)]
 mod tests {
-    use super::*;
     use super::super::body::math::Rotation;
     use super::super::body::{BodyShape, Motion, Shape};
+    use super::*;
     use std::sync::Arc;
 
     fn ball(radius: f64, at: Vector) -> RigidBody {

@@ -11,8 +11,8 @@
 use super::body::bodies::Load;
 use super::body::RigidBody;
 use super::geometry::{deepest_contact, image_of, ContactPoint};
-use crate::material::SpringDashpot;
 use super::math::{angular_cross, angular_dot, angular_zero, moment, rolling_part, AngularVector, Vector};
+use crate::material::SpringDashpot;
 use rayon::prelude::*;
 
 /// History and stage state of one candidate pair.
@@ -81,7 +81,13 @@ fn onto_plane_keep_length(v: &Vector, n: &Vector) -> Vector {
 /// `stage` 0 commits the history of the last step first; `weight` is the `b` of the stage
 /// (`U ← a·Uⁿ + b·(U + Δt L)`), used to advance the stage displacement.
 #[inline]
-pub fn evaluate_pair(pair: &mut SoftPair, bodies: &[RigidBody], stage: usize, dt: f64, weight: f64) -> Option<PairForce> {
+pub fn evaluate_pair(
+    pair: &mut SoftPair,
+    bodies: &[RigidBody],
+    stage: usize,
+    dt: f64,
+    weight: f64,
+) -> Option<PairForce> {
     let ba = &bodies[pair.a as usize];
     let image = image_of(&bodies[pair.b as usize], pair.offset);
     let bb = &*image;

@@ -272,7 +272,8 @@ impl ContactSolver {
     /// Whether the pair is soft: both materials soft and at least one body a sphere, disc or
     /// dilated disc.
     pub(super) fn pair_is_soft(&self, a: &RigidBody, b: &RigidBody) -> bool {
-        self.materials.pair(a.material, b.material).model == ContactModel::Soft && (is_soft_shape(a) || is_soft_shape(b))
+        self.materials.pair(a.material, b.material).model == ContactModel::Soft
+            && (is_soft_shape(a) || is_soft_shape(b))
     }
 
     /// Largest time step the soft contacts allow: t_c / 50 (4.47) for the lightest pair of each
@@ -381,7 +382,10 @@ impl ContactSolver {
         for k in 0..DIM {
             if let Some((lo, period)) = self.periodic.axis(k) {
                 let short = |i: usize| self.image_radius[i] < 0.25 * period;
-                let span = (0..n).filter(|&i| short(i)).map(|i| self.boxes[i].maxs[k] - self.boxes[i].mins[k]).fold(0.0, f64::max);
+                let span = (0..n)
+                    .filter(|&i| short(i))
+                    .map(|i| self.boxes[i].maxs[k] - self.boxes[i].mins[k])
+                    .fold(0.0, f64::max);
                 axes.push((k, lo, period, span));
             }
         }
@@ -536,18 +540,30 @@ impl ContactSolver {
         }
         self.soft_stage.clear();
         self.soft_stage.resize(bodies.len(), Load::default());
-        soft_loads(&mut self.soft_pairs, &self.incidence, bodies, stage, dt, weight, &mut self.soft_forces, &mut self.soft_stage);
+        soft_loads(
+            &mut self.soft_pairs,
+            &self.incidence,
+            bodies,
+            stage,
+            dt,
+            weight,
+            &mut self.soft_forces,
+            &mut self.soft_stage,
+        );
         let w = STAGE_WEIGHTS[stage.min(2)];
         // The step's contact load is the Runge–Kutta weighted sum of the stage loads: exactly
         // the momentum the contacts gave over the step, divided by Δt.
-        loads.par_iter_mut().zip(self.soft_step.par_iter_mut()).zip(self.soft_stage.par_iter()).with_min_len(256).for_each(
-            |((load, step), stage_load)| {
+        loads
+            .par_iter_mut()
+            .zip(self.soft_step.par_iter_mut())
+            .zip(self.soft_stage.par_iter())
+            .with_min_len(256)
+            .for_each(|((load, step), stage_load)| {
                 load.force += stage_load.force;
                 load.torque += stage_load.torque;
                 step.force += stage_load.force * w;
                 step.torque += stage_load.torque * w;
-            },
-        );
+            });
         self.soft_average.par_iter_mut().zip(self.soft_forces.par_iter()).with_min_len(1024).for_each(|(avg, f)| {
             if let Some(f) = f {
                 avg.0 += w * f.normal_force;
@@ -768,7 +784,11 @@ mod tests {
         let mut bar = Vector::repeat(0.05);
         bar[0] = 0.8;
         bodies.push(body(Shape::Cuboid { half_extents: bar }, Vector::repeat(0.5), Motion::Fixed));
-        bodies.push(body(Shape::HalfSpace { normal: Vector::from_fn(|k, _| (k == DIM - 1) as u8 as f64) }, Vector::zeros(), Motion::Fixed));
+        bodies.push(body(
+            Shape::HalfSpace { normal: Vector::from_fn(|k, _| (k == DIM - 1) as u8 as f64) },
+            Vector::zeros(),
+            Motion::Fixed,
+        ));
         let mut set = BodySet::new(Vector::zeros());
         for b in bodies {
             set.push(b);

@@ -72,7 +72,12 @@ impl ContactSolver {
             .iter()
             .map(|s| {
                 let fresh = self.new_soft_pair(bodies, s.a, s.b);
-                super::soft::SoftPair { history: s.history, displacement: s.displacement, touching: s.touching, ..fresh }
+                super::soft::SoftPair {
+                    history: s.history,
+                    displacement: s.displacement,
+                    touching: s.touching,
+                    ..fresh
+                }
             })
             .collect();
         self.incidence.build(&self.soft_pairs, bodies.len());

@@ -118,7 +118,12 @@ impl FluxContext<'_> {
         let u_star = e * star.u + tangential;
         let coef = 2.0 * self.particles.volume[i] * self.particles.volume[j];
         let flux_n = star.rho * (star.u - s) * e_grad;
-        Some(PairFlux { mass: -coef * flux_n, momentum: -(u_star * flux_n + grad * star.p) * coef, grad, pressure: coef * star.p })
+        Some(PairFlux {
+            mass: -coef * flux_n,
+            momentum: -(u_star * flux_n + grad * star.p) * coef,
+            grad,
+            pressure: coef * star.p,
+        })
     }
 
     /// State of particle a reconstructed towards the point `target` (second order: along its
@@ -166,7 +171,15 @@ impl FluxContext<'_> {
     }
 
     #[inline]
-    fn wall_star_pressure_of(&self, a: usize, k: usize, elements: &Elements, rho: f64, u: &Vector, approach: Option<&Vector>) -> f64 {
+    fn wall_star_pressure_of(
+        &self,
+        a: usize,
+        k: usize,
+        elements: &Elements,
+        rho: f64,
+        u: &Vector,
+        approach: Option<&Vector>,
+    ) -> f64 {
         // a's position relative to the element, to its image nearest the element.
         let rel = self.periodic.nearest(self.particles.position[a] - elements.position[k]);
         let normal = elements.facing_normal(k, &(elements.position[k] + rel));
@@ -184,7 +197,8 @@ impl FluxContext<'_> {
         // another face of a convex body, which lies "behind" this face's plane.
         let d = rel.dot(&normal);
         let lateral = (rel - normal * d).norm();
-        let half_extent = if DIM == 2 { 0.5 * elements.size[k] } else { 0.5 * std::f64::consts::SQRT_2 * elements.size[k].sqrt() };
+        let half_extent =
+            if DIM == 2 { 0.5 * elements.size[k] } else { 0.5 * std::f64::consts::SQRT_2 * elements.size[k].sqrt() };
         if d.abs() < self.wall_contact_range && lateral <= half_extent * (1.0 + 1e-9) {
             let t = 1.0 - d / self.wall_contact_range;
             p + self.wall_contact_scale * t * t

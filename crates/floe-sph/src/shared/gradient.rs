@@ -113,9 +113,9 @@ impl Gradients {
 
 #[cfg(test)]
 mod tests {
-    use super::*;
     use super::super::math::DIM;
     use super::super::neighbours::CellGrid;
+    use super::*;
     use crate::config::KernelKind;
 
     /// A cube lattice of `n^d` points at spacing `dx`, each moved by up to `jitter·dx` per axis.

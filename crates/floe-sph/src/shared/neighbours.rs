@@ -77,7 +77,8 @@ impl CellGrid {
             }
         }
         let mut grid = Self { origin: lo, inv_cell, dims, start: Vec::new(), items: Vec::new(), periodic };
-        let cells: Vec<u32> = points.par_iter().with_min_len(4096).map(|x| grid.linear(&grid.coords(x)) as u32).collect();
+        let cells: Vec<u32> =
+            points.par_iter().with_min_len(4096).map(|x| grid.linear(&grid.coords(x)) as u32).collect();
         let total: usize = dims.iter().product();
         let mut start = vec![0u32; total + 1];
         for &c in &cells {
@@ -398,7 +399,8 @@ pub fn naive_neighbours_periodic(
         .map(|(a, xa)| {
             (0..points.len() as u32)
                 .filter(|&j| {
-                    !(skip_self && j as usize == a) && periodic.nearest(points[j as usize] - xa).norm_squared() < radius * radius
+                    !(skip_self && j as usize == a)
+                        && periodic.nearest(points[j as usize] - xa).norm_squared() < radius * radius
                 })
                 .collect()
         })

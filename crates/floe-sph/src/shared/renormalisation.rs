@@ -101,7 +101,8 @@ impl FluidSolver {
                 if this.blend[a] == 0.0 || this.trusted_inverse(a, trusted).is_some() {
                     return None;
                 }
-                let (inverse, projector) = weighted_pseudo_inverse(&this.grads.moment[a], |v, _| resolved_share(v, trusted));
+                let (inverse, projector) =
+                    weighted_pseudo_inverse(&this.grads.moment[a], |v, _| resolved_share(v, trusted));
                 (projector != Matrix::zeros()).then_some((a, inverse, projector))
             })
             .collect();

@@ -190,7 +190,8 @@ fn split_along_normals(normals: &Matrix, excess: &Vector) -> (Vector, Vector) {
     if excess.norm_squared() == 0.0 || normals.norm_squared() == 0.0 {
         return (Vector::zeros(), *excess);
     }
-    let (inverse, _) = weighted_pseudo_inverse(normals, |value, largest| if value > 1e-9 * largest { 1.0 } else { 0.0 });
+    let (inverse, _) =
+        weighted_pseudo_inverse(normals, |value, largest| if value > 1e-9 * largest { 1.0 } else { 0.0 });
     let c = inverse * excess;
     (c, excess - normals * c)
 }
@@ -240,7 +241,13 @@ impl FluidSolver {
 
     /// Primitive variables, (at second order) gradients and (consistent walls) fluid fractions
     /// of `particles`; must precede [`FluidSolver::rhs`] for the same state.
-    pub fn prepare(&mut self, particles: &Particles, pairs: &NeighbourList, elements: &Elements, wall_pairs: &NeighbourList) {
+    pub fn prepare(
+        &mut self,
+        particles: &Particles,
+        pairs: &NeighbourList,
+        elements: &Elements,
+        wall_pairs: &NeighbourList,
+    ) {
         profile_scope!("prepare");
         self.prims.compute(particles, &self.eos);
         if self.config.order == Order::Second || self.config.walls == WallTreatment::Consistent {
@@ -306,26 +313,35 @@ impl FluidSolver {
     /// [`NEAREST_NEIGHBOUR_REACH`] Δx), by [`SLOW_NEIGHBOUR_SHARE`] for a slow particle and
     /// wholly for one moving fast along its walls ([`FAST_ALONG_WALL`]), so that a thin sheet
     /// running along a wall keeps the conservative force throughout.
-    fn interior_blend(&mut self, positions: &[Vector], pairs: &NeighbourList, elements: &Elements, wall_pairs: &NeighbourList) {
+    fn interior_blend(
+        &mut self,
+        positions: &[Vector],
+        pairs: &NeighbourList,
+        elements: &Elements,
+        wall_pairs: &NeighbourList,
+    ) {
         let reach_sq = (NEAREST_NEIGHBOUR_REACH * self.config.dx).powi(2);
         let own: Vec<f64> = (0..self.gamma.len())
             .into_par_iter()
-            .map(|a| {
-                ((FREE_SURFACE_GAP - self.support_shortfall(a)) / FREE_SURFACE_BLEND).clamp(0.0, 1.0)
-            })
+            .map(|a| ((FREE_SURFACE_GAP - self.support_shortfall(a)) / FREE_SURFACE_BLEND).clamp(0.0, 1.0))
             .collect();
         let mut blend = std::mem::take(&mut self.blend);
         blend.resize(own.len(), 0.0);
         let slow = FAST_ALONG_WALL * self.config.c0;
         blend.par_iter_mut().enumerate().for_each(|(a, out)| {
             let ua = self.prims.velocity[a];
-            let speed = wall_pairs.of(a).iter().fold(0.0_f64, |m, &k| m.max((ua - elements.velocity[k as usize]).norm()));
+            let speed =
+                wall_pairs.of(a).iter().fold(0.0_f64, |m, &k| m.max((ua - elements.velocity[k as usize]).norm()));
             let fast = ((speed - slow) / slow).clamp(0.0, 1.0);
             let share = SLOW_NEIGHBOUR_SHARE + (1.0 - SLOW_NEIGHBOUR_SHARE) * fast;
             let xa = positions[a];
             let nearest = pairs.of(a).iter().fold(own[a], |m, &b| {
                 let b = b as usize;
-                if self.periodic.nearest(positions[b] - xa).norm_squared() < reach_sq { m.min(own[b]) } else { m }
+                if self.periodic.nearest(positions[b] - xa).norm_squared() < reach_sq {
+                    m.min(own[b])
+                } else {
+                    m
+                }
             });
             *out = own[a] + share * (nearest - own[a]);
         });
@@ -441,7 +457,14 @@ impl FluidSolver {
 
     /// The pressure part `−Σ_b 2 ω_a ω_b P*_ab ∇_a W_ab` of particle a's pair momentum rate,
     /// from the per-pair `2 ω_a ω_b P*` of the last pass.
-    fn pair_pressure_force(&self, a: usize, particles: &Particles, pairs: &NeighbourList, numbering: &PairNumbering, pair_pressure: &[f64]) -> Vector {
+    fn pair_pressure_force(
+        &self,
+        a: usize,
+        particles: &Particles,
+        pairs: &NeighbourList,
+        numbering: &PairNumbering,
+        pair_pressure: &[f64],
+    ) -> Vector {
         let xa = particles.position[a];
         let mut force = Vector::zeros();
         for (slot, &b) in pairs.of(a).iter().enumerate() {
@@ -456,7 +479,15 @@ impl FluidSolver {
     /// The wall star pressure of particle a and element k and, when a's pressure force is
     /// renormalised (`renormalised`), a's extrapolated pressure (else 0).
     #[inline]
-    fn wall_pressures(&self, ctx: &FluxContext, a: usize, k: usize, slot: usize, elements: &Elements, renormalised: bool) -> (f64, f64) {
+    fn wall_pressures(
+        &self,
+        ctx: &FluxContext,
+        a: usize,
+        k: usize,
+        slot: usize,
+        elements: &Elements,
+        renormalised: bool,
+    ) -> (f64, f64) {
         let approach = self.approach.get(slot);
         if renormalised {
             ctx.wall_pressures(a, k, elements, approach)
@@ -584,7 +615,6 @@ impl FluidSolver {
                 .enumerate()
                 .with_min_len(128)
                 .for_each(|(a, ((((dx, dvol), (dm, dmom)), (pf, ww)), share))| {
-                    
                     let u0a = prims.transport[a];
                     let mut mass = 0.0;
                     let mut momentum = Vector::zeros();
@@ -632,10 +662,13 @@ impl FluidSolver {
                     let force = match renormalised.filter(|_| weight > 0.0) {
                         Some(r) => {
                             let pressure = this.pair_pressure_force(a, particles, pairs, numbering, pair_pressure);
-                            let difference = pressure + this.grads.kernel_sum[a] * (2.0 * particles.volume[a] * prims.pressure[a]);
+                            let difference =
+                                pressure + this.grads.kernel_sum[a] * (2.0 * particles.volume[a] * prims.pressure[a]);
                             let renormalised = r.inverse * difference * this.lattice.moment;
                             wall_momentum -= r.project(&wall_static) * r.weight;
-                            renormalised * r.weight + (momentum - r.project(&pressure) * r.weight) * inv + wall_momentum * inv
+                            renormalised * r.weight
+                                + (momentum - r.project(&pressure) * r.weight) * inv
+                                + wall_momentum * inv
                         }
                         None => (momentum + wall_momentum) * momentum_inv,
                     };

@@ -4,8 +4,8 @@
 //! `∇γ_a = Σ_k G_ak`, integrated by Gauss quadrature over the element (the per-dimension
 //! `element_quadrature` module; μ in 2D uses the angle form that stays exact near the wall).
 
-pub use super::element_quadrature::{cut_fraction, wall_terms};
 use super::element_quadrature::for_each_point;
+pub use super::element_quadrature::{cut_fraction, wall_terms};
 use super::kernel::Kernel;
 use super::math::Vector;
 

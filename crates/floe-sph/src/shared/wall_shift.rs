@@ -52,7 +52,13 @@ struct Hole {
 impl FluidSolver {
     /// Near-wall shifting of every Lagrangian particle: [`FluidSolver::shift_towards_walls`]
     /// (`FluidConfig::wall_shift`), then [`FluidSolver::fill_holes`] (`FluidConfig::wall_fill`).
-    pub(super) fn wall_shift(&mut self, particles: &Particles, elements: &Elements, wall_pairs: &NeighbourList, pairs: &NeighbourList) {
+    pub(super) fn wall_shift(
+        &mut self,
+        particles: &Particles,
+        elements: &Elements,
+        wall_pairs: &NeighbourList,
+        pairs: &NeighbourList,
+    ) {
         self.shift_towards_walls(particles, elements, wall_pairs);
         self.fill_holes(particles, elements, wall_pairs, pairs);
     }
@@ -103,7 +109,13 @@ impl FluidSolver {
     /// the hole and the water beside it has to move in. `s` is zero on the lattice next to walls,
     /// so still water is left bit for bit as it is (`tests/test_wall_shift.py`), and a scene with
     /// no hole anywhere pays one pass over its particles.
-    fn fill_holes(&mut self, particles: &Particles, elements: &Elements, wall_pairs: &NeighbourList, pairs: &NeighbourList) {
+    fn fill_holes(
+        &mut self,
+        particles: &Particles,
+        elements: &Elements,
+        wall_pairs: &NeighbourList,
+        pairs: &NeighbourList,
+    ) {
         let fill = self.config.wall_fill;
         if fill == 0.0 {
             return;

@@ -191,11 +191,17 @@ impl Simulation {
         }
         check_body_states(&b.states)?;
         if !b.wall_list_origin.is_empty() && b.wall_list_origin.len() != n {
-            return Err(format!("checkpoint wall_list_origin has {} entries for {n} particles", b.wall_list_origin.len()));
+            return Err(format!(
+                "checkpoint wall_list_origin has {} entries for {n} particles",
+                b.wall_list_origin.len()
+            ));
         }
         let m = coupling.element_count();
         if !b.wall_list_origin.is_empty() && b.element_list_origin.len() != m {
-            return Err(format!("checkpoint element_list_origin has {} entries, the bodies have {m} elements", b.element_list_origin.len()));
+            return Err(format!(
+                "checkpoint element_list_origin has {} entries, the bodies have {m} elements",
+                b.element_list_origin.len()
+            ));
         }
         if !b.hydraulic.is_empty() && b.hydraulic.len() != count {
             return Err(format!("checkpoint has hydraulic loads for {} of {count} bodies", b.hydraulic.len()));
@@ -249,11 +255,18 @@ impl DemSimulation {
     pub fn restore(&mut self, c: DemCheckpoint) -> Result<(), String> {
         let n = self.bodies.bodies.len();
         if c.states.len() != n || c.impulses.len() != n {
-            return Err(format!("checkpoint has {} body states and {} impulses for {n} bodies", c.states.len(), c.impulses.len()));
+            return Err(format!(
+                "checkpoint has {} body states and {} impulses for {n} bodies",
+                c.states.len(),
+                c.impulses.len()
+            ));
         }
         check_body_states(&c.states)?;
         if !(c.time.is_finite() && c.last_dt.is_finite() && c.peak_overlap.is_finite()) {
-            return Err(format!("checkpoint time {}, last_dt {} or peak_overlap {} is not finite", c.time, c.last_dt, c.peak_overlap));
+            return Err(format!(
+                "checkpoint time {}, last_dt {} or peak_overlap {} is not finite",
+                c.time, c.last_dt, c.peak_overlap
+            ));
         }
         let saved: Vec<BodyState> = self.bodies.bodies.iter().map(|b| b.state).collect();
         for (b, s) in self.bodies.bodies.iter_mut().zip(&c.states) {

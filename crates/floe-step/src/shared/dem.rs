@@ -2,11 +2,11 @@
 //! third-order TVD Runge–Kutta stages of METHOD-NOTES §7 with soft contact forces evaluated at
 //! every stage, and hard impulses act at the end of each step (§4.6). No SPH work is done.
 
-use crate::error::{FailureKind, StepError};
 use super::body::bodies::Load;
 use super::body::BodySet;
 use super::contact::{ContactRecord, ContactSettings, ContactSolver};
 use super::math::periodic::Periodicity;
+use crate::error::{FailureKind, StepError};
 use floe_contact::MaterialTable;
 
 /// Stage coefficients `(a, b, c)`: `U ← a·Uⁿ + b·(U + Δt L(U))`, standing for time `tⁿ + c Δt`.
@@ -177,7 +177,8 @@ impl DemSimulation {
         }
         let bodies = &self.bodies.bodies;
         for r in self.contacts.records() {
-            let size = bodies[r.a as usize].shape.characteristic_size().min(bodies[r.b as usize].shape.characteristic_size());
+            let size =
+                bodies[r.a as usize].shape.characteristic_size().min(bodies[r.b as usize].shape.characteristic_size());
             self.peak_overlap = self.peak_overlap.max(r.overlap / size);
         }
         if self.bodies.wrap_into(&self.periodic) {

@@ -92,7 +92,8 @@ pub fn box_pile(counts: [usize; DIM], half_extents: Vector, pitch: f64) -> Resul
         for k in 0..DIM {
             let i = rest % counts[k];
             rest /= counts[k];
-            at[k] = if k == DIM - 1 { lift + i as f64 * pitch } else { (i as f64 - 0.5 * (counts[k] - 1) as f64) * pitch };
+            at[k] =
+                if k == DIM - 1 { lift + i as f64 * pitch } else { (i as f64 - 0.5 * (counts[k] - 1) as f64) * pitch };
         }
         let turn: Vec<f64> = (0..ANGULAR_DIM).map(|_| 0.3 * random.next()).collect();
         let rotation = integrate_rotation(&Rotation::identity(), &angular_from_slice(&turn), 1.0);
@@ -100,6 +101,12 @@ pub fn box_pile(counts: [usize; DIM], half_extents: Vector, pitch: f64) -> Resul
     }
     push_floor(&mut set)?;
     let mut materials = MaterialTable::default();
-    materials.add(Material { restitution: 0.5, friction: 0.3, stiffness: 1e5, model: ContactModel::Hard, ..Material::default() })?;
+    materials.add(Material {
+        restitution: 0.5,
+        friction: 0.3,
+        stiffness: 1e5,
+        model: ContactModel::Hard,
+        ..Material::default()
+    })?;
     Ok((set, materials))
 }

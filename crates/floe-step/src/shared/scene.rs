@@ -1,5 +1,8 @@
 //! Building a scene: fluid fills, walls and settings, validated before anything runs.
 
+use super::body::BodySet;
+use super::contact::{ContactSettings, ContactSolver};
+use super::coupling::BodyCoupling;
 use super::fill::{hydrostatic_pressure, lattice_in_box};
 use super::math::{Vector, DIM};
 use super::simulation::{Simulation, WallInfo};
@@ -7,9 +10,6 @@ use super::sph::elements::Elements;
 use super::sph::neighbours::bounding_box;
 use super::sph::particles::Particles;
 use super::sph::periodic::Periodicity;
-use super::body::BodySet;
-use super::contact::{ContactSettings, ContactSolver};
-use super::coupling::BodyCoupling;
 use super::sph::wall_shapes;
 use floe_contact::MaterialTable;
 use floe_sph::{FluidConfig, Tait, Transport};
@@ -94,7 +94,9 @@ impl SceneBuilder {
                 && elements.size[k].is_finite()
                 && elements.size[k] > 0.0;
             if !ok {
-                return Err(format!("wall '{name}': element {k} has a non-finite position/normal or a non-positive size"));
+                return Err(format!(
+                    "wall '{name}': element {k} has a non-finite position/normal or a non-positive size"
+                ));
             }
         }
         let index = self.walls.len();
@@ -159,7 +161,12 @@ impl SceneBuilder {
         check_box("fluid box", &lower, &upper)?;
         let points = lattice_in_box(&lower, &upper, self.config.dx)?;
         if points.is_empty() {
-            return Err(format!("fluid box {:?}–{:?} is thinner than one spacing dx = {}", lower.as_slice(), upper.as_slice(), self.config.dx));
+            return Err(format!(
+                "fluid box {:?}–{:?} is thinner than one spacing dx = {}",
+                lower.as_slice(),
+                upper.as_slice(),
+                self.config.dx
+            ));
         }
         self.add_fluid(&points, transport)
     }
@@ -229,7 +236,10 @@ impl SceneBuilder {
             if let Some(a) =
                 self.particles.position.iter().position(|p| (0..DIM).any(|i| open(i) && (p[i] < lo[i] || p[i] > hi[i])))
             {
-                return Err(format!("fluid particle {a} at {:?} lies outside the domain", self.particles.position[a].as_slice()));
+                return Err(format!(
+                    "fluid particle {a} at {:?} lies outside the domain",
+                    self.particles.position[a].as_slice()
+                ));
             }
         }
         let coupling = match self.bodies.take() {
@@ -458,7 +468,11 @@ fn check_box(what: &str, lower: &Vector, upper: &Vector) -> Result<(), String> {
     if (0..DIM).all(|i| lower[i].is_finite() && upper[i].is_finite() && upper[i] > lower[i]) {
         Ok(())
     } else {
-        Err(format!("{what}: upper corner {:?} must exceed lower corner {:?} on every axis", upper.as_slice(), lower.as_slice()))
+        Err(format!(
+            "{what}: upper corner {:?} must exceed lower corner {:?} on every axis",
+            upper.as_slice(),
+            lower.as_slice()
+        ))
     }
 }
 

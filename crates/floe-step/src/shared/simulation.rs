@@ -1,15 +1,15 @@
 //! A running simulation: state, neighbour lists, the TVD RK3 step (METHOD-NOTES §7) and the
 //! checks that stop a run that goes wrong while keeping the last good state.
 
+use super::body::Motion;
+use super::coupling::BodyCoupling;
+use super::dem::{non_finite_body, STAGES};
 use super::math::{moment, AngularVector, Matrix, Vector, DIM};
 use super::sph::elements::Elements;
 use super::sph::neighbours::{CellGrid, NeighbourList, PairNumbering};
 use super::sph::particles::{Derivatives, Particles};
 use super::sph::periodic::Periodicity;
 use super::sph::rhs::{FluidSolver, NearWallState, RhsSummary};
-use super::body::Motion;
-use super::coupling::BodyCoupling;
-use super::dem::{non_finite_body, STAGES};
 use crate::error::{FailureKind, StepError};
 use floe_sph::FluidConfig;
 use rayon::prelude::*;
@@ -324,8 +324,13 @@ impl Simulation {
         match &self.coupling {
             Some(c) => {
                 let range = c.elements();
-                let rates =
-                    self.solver.element_loads_in(state, &self.elements, range, &self.body_element_pairs, &self.wall_pairs);
+                let rates = self.solver.element_loads_in(
+                    state,
+                    &self.elements,
+                    range,
+                    &self.body_element_pairs,
+                    &self.wall_pairs,
+                );
                 super::film::closed_hydraulic_loads(
                     c,
                     &self.elements,
@@ -348,8 +353,14 @@ impl Simulation {
             Some(s) => &self.stage[s],
         };
         self.solver.prepare(state, &self.pairs, &self.elements, &self.wall_pairs);
-        let summary =
-            self.solver.rhs(state, &self.elements, &self.pairs, &self.numbering, &self.wall_pairs, &mut self.derivatives);
+        let summary = self.solver.rhs(
+            state,
+            &self.elements,
+            &self.pairs,
+            &self.numbering,
+            &self.wall_pairs,
+            &mut self.derivatives,
+        );
         self.rhs_evaluations += 1;
         self.pair_evaluations += 2 * summary.interacting_pairs as u64;
         summary
@@ -514,7 +525,11 @@ impl Simulation {
         if summary.max_acceleration.0.is_finite() && summary.max_signal_speed.0.is_finite() {
             return Ok(());
         }
-        let a = if summary.max_acceleration.0.is_finite() { summary.max_signal_speed.1 } else { summary.max_acceleration.1 };
+        let a = if summary.max_acceleration.0.is_finite() {
+            summary.max_signal_speed.1
+        } else {
+            summary.max_acceleration.1
+        };
         Err(self.failure(
             FailureKind::NonFinite,
             a,
@@ -548,7 +563,11 @@ impl Simulation {
     fn check_state(&self, state: &Particles) -> Result<(), StepError> {
         let bad = (0..state.len()).into_par_iter().find_first(|&a| {
             let finite = (0..DIM).all(|i| state.position[a][i].is_finite() && state.momentum[a][i].is_finite());
-            !(finite && state.mass[a] > 0.0 && state.volume[a] > 0.0 && state.mass[a].is_finite() && state.volume[a].is_finite())
+            !(finite
+                && state.mass[a] > 0.0
+                && state.volume[a] > 0.0
+                && state.mass[a].is_finite()
+                && state.volume[a].is_finite())
         });
         if let Some(a) = bad {
             return Err(StepError {
@@ -762,7 +781,13 @@ impl Simulation {
             let radius = sim.list_radius();
             let grid = sim.grid(&sim.particles.position);
             let near = NeighbourList::build(&sim.elements.position, &sim.particles.position, &grid, radius, false);
-            super::element_pressure::read_elements(&sim.solver, &sim.particles, &sim.elements, 0..sim.elements.len(), &near)
+            super::element_pressure::read_elements(
+                &sim.solver,
+                &sim.particles,
+                &sim.elements,
+                0..sim.elements.len(),
+                &near,
+            )
         })
     }
 
@@ -826,7 +851,7 @@ impl Simulation {
         let lists = (self.pairs.bytes() + self.numbering.bytes() + self.wall_pairs.bytes()) as f64 / n
             + per_pair * self.numbering.pairs() as f64 / n
             + 2.0 * v * self.wall_pairs.total() as f64 / n; // wall factors, approach directions
-        // Three copies of the state (step start and two stages) and the list origins.
+                                                            // Three copies of the state (step start and two stages) and the list origins.
         3.0 * state + v + derivs + prims + grads + wall_work + lists
     }
 }
