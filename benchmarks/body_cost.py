@@ -6,7 +6,10 @@ particles: the table gives particle-updates/s (particles × steps / wall second)
 and the body elements' share of the elements the fluid sees.
 
     python benchmarks/body_cost.py --case wedge --dx 0.02 --steps 100 --threads 2
-    python benchmarks/body_cost.py --case falling --dx 0.01 --steps 200 --threads 2
+    python benchmarks/body_cost.py --case falling --dx 0.01 --steps 200 --threads 2 [--body-torque loads]
+
+``--body-torque`` (falling case) picks where the square's torque comes from (``Scene(body_torque=...)``):
+the pressures read at its elements (default) or its element loads.
 """
 
 from __future__ import annotations
@@ -32,6 +35,7 @@ def main() -> None:
     parser.add_argument("--dx", type=float, default=0.02)
     parser.add_argument("--steps", type=int, default=100)
     parser.add_argument("--threads", type=int, default=0)
+    parser.add_argument("--body-torque", choices=["pressure", "loads"], default="pressure")
     args = parser.parse_args()
     if args.case == "wedge":
         scene, body = wedge.wedge_scene(args.dx, args.threads)
@@ -41,7 +45,7 @@ def main() -> None:
         plain.fill_box([0.0, 0.0], [wedge.TANK, wedge.DEPTH])
         label = "the free wedge"
     else:
-        scene, body = falling.falling_scene(2000.0, args.dx, args.threads)
+        scene, body = falling.falling_scene(2000.0, args.dx, args.threads, body_torque=args.body_torque)
         with_body = scene.build()
         with_body.run(0.3)
         plain = floe.Scene(2, args.dx, threads=args.threads, periodic={"x": (0.0, falling.WIDTH)})
