@@ -186,9 +186,12 @@ pub fn closed_hydraulic_loads(
                 .filter(|(w, _)| *w > 0.0)
         })
         .collect();
+    let read_torque = solver.config.body_torque == BodyTorque::PressureReading;
+    if !read_torque && gaps.iter().all(Option::is_none) {
+        return coupling.hydraulic_loads(elements, &rates); // nothing to read
+    }
     let readings = read_elements(solver, particles, elements, coupling.elements(), near_particles);
     let lambda = solver.lattice_moment();
-    let read_torque = solver.config.body_torque == BodyTorque::PressureReading;
     let mut torques: Vec<Option<AngularVector>> = vec![None; coupling.bodies.len()];
     let mut reactions = Vec::new();
     for (body, range) in coupling.element_ranges.iter().enumerate() {

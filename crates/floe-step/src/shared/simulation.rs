@@ -707,12 +707,15 @@ impl Simulation {
     pub fn element_loads(&mut self) -> Vec<Vector> {
         self.with_own_lists(|sim| {
             sim.evaluate(None);
-            let radius = sim.list_radius();
-            let grid = sim.grid(&sim.particles.position);
-            let element_pairs =
-                NeighbourList::build(&sim.elements.position, &sim.particles.position, &grid, radius, false);
+            let element_pairs = sim.particles_near_elements();
             sim.solver.element_loads(&sim.particles, &sim.elements, &element_pairs, &sim.wall_pairs)
         })
+    }
+
+    /// The particles within reach of every element in the current state (row k: element k).
+    fn particles_near_elements(&self) -> NeighbourList {
+        let grid = self.grid(&self.particles.position);
+        NeighbourList::build(&self.elements.position, &self.particles.position, &grid, self.list_radius(), false)
     }
 
     /// Runs `f` (on the thread pool) with neighbour lists valid for the current state: the
@@ -778,9 +781,7 @@ impl Simulation {
     pub fn element_readings(&mut self) -> Vec<Option<super::element_pressure::Reading>> {
         self.with_own_lists(|sim| {
             sim.evaluate(None);
-            let radius = sim.list_radius();
-            let grid = sim.grid(&sim.particles.position);
-            let near = NeighbourList::build(&sim.elements.position, &sim.particles.position, &grid, radius, false);
+            let near = sim.particles_near_elements();
             super::element_pressure::read_elements(
                 &sim.solver,
                 &sim.particles,
