@@ -124,37 +124,27 @@ CASES_2D = [(1.0, 8), (1.0, 16), (4.0, 8), (4.0, 16)]
 @pytest.mark.parametrize(("aspect", "per_thickness"), [case_2d(*c) for c in CASES_2D])
 def test_ice_block_floats_at_its_archimedes_draft_and_stays_still(aspect, per_thickness):
     """2D, run 1.5 s: the draft within 1% of 0.917 t and a drift under 1% of t per second.
-    Measured (draft error, drift, largest tilt) with the torque of the pressures read at the
-    elements (the default since 2026-12-25): 1:1 t/8 −0.57%, 0.37%/s, 0.020 rad; t/16 +0.07%,
-    0.009%/s, 0.0002 rad; 4:1 t/8 −0.49%, 0.032%/s, 0.0006 rad; t/16 +0.38%, 0.002%/s,
-    0.0000 rad. With the element loads' torque: 1:1 t/8 −0.61%, 0.038%/s, 0.005 rad; t/16
-    +0.06%, 0.032%/s, 0.004 rad; 4:1 t/8 −0.64%, 0.010%/s, 0.0003 rad; t/16 +0.38%, 0.005%/s,
-    0.0002 rad. (Before the cut-out spread the kept particles of a cut row, 1:1 tilted
-    0.09 rad and 4:1 sank to +2.3% at both resolutions.)"""
+    Measured (draft error, drift, largest tilt) since the cut-out keeps mirror images and
+    shares the free volume exactly (2026-12-25): 1:1 t/8 −0.47%, 0.26%/s, 0.0000 rad; t/16
+    +0.06%, 0.011%/s, 0.0000 rad; 4:1 t/8 −0.48%, 0.030%/s, 0.0000 rad; t/16 +0.38%, 0.003%/s,
+    0.0000 rad. Before (the same pressure-read torque, the kept particles spread without
+    symmetry and counted to the nearest whole): 1:1 t/8 −0.57%, 0.37%/s, 0.020 rad; t/16
+    +0.07%, 0.009%/s, 0.0002 rad; 4:1 t/8 −0.49%, 0.032%/s, 0.0006 rad; t/16 +0.38%,
+    0.002%/s, 0.0000 rad. (Before the cut-out spread the kept particles of a cut row at all,
+    1:1 tilted 0.09 rad and 4:1 sank to +2.3% at both resolutions.)"""
     late, drift, _ = floats_at_rest_2d(aspect, per_thickness)
     assert late == pytest.approx(0.917, rel=0.01)
     assert drift < 0.01
 
 
-# The 1:1 block at t/8 tilts: the lattice row its bottom cuts (each of the 8 cells a third
-# inside the block) must lose 3 of its particles (2.7 cells' worth), so the 5 it keeps, spread
-# along the row and pushed out to Δx/2 under the bottom, are not mirror images of each other
-# (the one Δx/2 left of the centre has none; 59 particles are cut out in all). Held fixed
-# upright, the pressures read at its bottom then give it +0.040 N·m/m (+0.044 in all, mean over
-# 0.5–1 s; the element loads' torque gives +0.027). The pressure-read torque's stiffness is of
-# the order of the hydrostatic one (3.5 N·m/rad per m; held at ∓0.02 rad it reads +0.028 and
-# −0.165 N·m/m), the element loads' ten times that (+0.68 and −0.64), so the same bias now tilts
-# the block much further: 0.020 rad after 1.5 s, still turning at 0.012 rad/s. Open in issue 5.
-LOPSIDED_CUT = "a one-particle asymmetry of the cut-out tilts the 1:1 block at t/8 (issue 5)"
-
-
 @pytest.mark.slow
-@pytest.mark.parametrize(
-    ("aspect", "per_thickness"),
-    [case_2d(*c, xfail=LOPSIDED_CUT if c == (1.0, 8) else None) for c in CASES_2D],
-)
+@pytest.mark.parametrize(("aspect", "per_thickness"), [case_2d(*c) for c in CASES_2D])
 def test_ice_block_stays_upright(aspect, per_thickness):
-    """2D, run 1.5 s: the block's largest tilt stays under 1°."""
+    """2D, run 1.5 s: the block's largest tilt stays under 1° (measured: under 0.00005 rad in
+    every case). The 1:1 block at t/8 tilted 0.020 rad when its cut-out kept 5 of the 8
+    particles of the lattice row its bottom cuts (each cell a third inside), which no choice
+    can make mirror images of each other; held upright the pressures read under it then gave
+    +0.044 N·m/m. It keeps 6 of them now, mirror images, with the volume of 5."""
     _, _, largest_tilt = floats_at_rest_2d(aspect, per_thickness)
     assert largest_tilt < math.radians(1.0)
 

@@ -344,11 +344,14 @@ impl SceneBuilder {
     /// the bodies' own to within half a particle's: the part of each particle's lattice cell
     /// (Δx^d around it) outside a body is measured on a sub-lattice of [`CELL_SAMPLES`] points
     /// per axis, and of the particles whose cells the surface cuts, the round(Σ outside parts)
-    /// with the largest outside parts are kept; the rest are marked for removal (the returned
-    /// flags). A kept particle closer than [`BODY_CLEARANCE`] Δx to the surface is pushed out
-    /// along the surface normal to that distance. (The hydraulic force on a body follows the
-    /// volume the fluid leaves free, so a plain clearance, or the lattice count of the points
-    /// outside, would be off by a few % for a body of a few Δx.)
+    /// with the largest outside parts are kept, mirror-symmetrically where a row is cut alike
+    /// ([`choose_kept`]); the rest are marked for removal (the returned flags). The kept ones
+    /// share Σ outside parts × Δx^d as their volumes (each within ½ particle / their number of
+    /// Δx^d), so that the fluid's volume is the free volume exactly. A kept particle closer
+    /// than [`BODY_CLEARANCE`] Δx to the surface is pushed out along the surface normal to that
+    /// distance. (The hydraulic force on a body follows the volume the fluid leaves free, so a
+    /// plain clearance, or the lattice count of the points outside, would be off by a few %
+    /// for a body of a few Δx.)
     fn cut_out_bodies(&mut self, coupling: &BodyCoupling) -> Vec<bool> {
         let dx = self.config.dx;
         let clearance = BODY_CLEARANCE * dx;
@@ -404,11 +407,18 @@ impl SceneBuilder {
                     cut.push((part, a));
                 }
             }
-            let keep = (cut.iter().map(|c| c.0).sum::<f64>().round() as usize).min(cut.len());
+            let free = cut.iter().map(|c| c.0).sum::<f64>();
             cut.sort_by(|p, q| q.0.total_cmp(&p.0).then(p.1.cmp(&q.1)));
-            spread_tied_choice(&mut cut, keep);
+            let keep = choose_kept(&mut cut, free);
             for &(_, a) in &cut[keep..] {
                 removed[a] = true;
+            }
+            if keep > 0 {
+                // The kept particles share the volume the fluid leaves free exactly.
+                let share = free / keep as f64;
+                for &(_, a) in &cut[..keep] {
+                    self.particles.volume[a] *= share;
+                }
             }
             for &(_, a) in &cut[..keep] {
                 let mut image = periodic.image_near(&body.state.com, &self.particles.position[a]);
@@ -440,28 +450,58 @@ impl SceneBuilder {
     }
 }
 
-/// Reorders `cut` (sorted by outside part, largest first, then by particle index) so that
-/// where the first `keep` entries end inside a run of equal parts (a row of cells that a face
-/// cuts alike), the kept ones of that run are spread evenly over it (every (g/k)-th of the g
-/// tied particles, in index order: along the row) instead of being its first k: keeping, say,
-/// 20 of the 32 particles under a wide block from one end left the others' side empty, and
-/// the block tilted in still water.
-fn spread_tied_choice(cut: &mut [(f64, usize)], keep: usize) {
+/// Chooses the particles of `cut` (sorted by outside part, largest first, then by particle
+/// index) that stay: the first round(`free`) of it, reordered so that where they end inside a
+/// run of equal parts (a row of cells that a face cuts alike) the kept ones of the run are
+/// mirror images of each other along it (index order, i.e. along the row) and spread evenly
+/// over it, instead of being its first k. Keeping, say, 20 of the 32 particles under a wide
+/// block from one end left the other side empty, and the block tilted in still water; an
+/// uneven choice of 5 of the 8 under a square tilted it too (the first moment of the missing
+/// particles about the row's centre, ½ Δx, gave 0.04 N·m/m). An odd count over an even run
+/// has no mirror-symmetric choice, so there the count moves to the nearer even one (the
+/// larger on a tie). Returns how many are kept; the rest (`cut[keep..]`) are removed.
+fn choose_kept(cut: &mut [(f64, usize)], free: f64) -> usize {
+    let keep = (free.round() as usize).min(cut.len());
     if keep == 0 || keep >= cut.len() || cut[keep].0 != cut[keep - 1].0 {
-        return;
+        return keep;
     }
     let part = cut[keep].0;
     let start = cut.iter().position(|c| c.0 == part).unwrap_or(0);
     let end = cut.iter().rposition(|c| c.0 == part).map_or(cut.len(), |i| i + 1);
-    let (k, g) = (keep - start, end - start);
-    // Entry j of the run is kept when round((j + 1) k / g) > round(j k / g).
-    let rounded = |j: usize| (2 * j * k + g) / (2 * g);
-    let kept = |j: &usize| rounded(j + 1) > rounded(*j);
+    let g = end - start;
+    let mut k = keep - start;
+    if g.is_multiple_of(2) && !k.is_multiple_of(2) {
+        let wanted = free - start as f64;
+        k = if (k + 1) as f64 - wanted <= wanted - (k - 1) as f64 { k + 1 } else { k - 1 };
+    }
+    let kept = mirrored_spread(g, k);
     let run = cut[start..end].to_vec();
-    let order = (0..g).filter(kept).chain((0..g).filter(|j| !kept(j)));
+    let order = (0..g).filter(|&j| kept[j]).chain((0..g).filter(|&j| !kept[j]));
     for (slot, j) in cut[start..end].iter_mut().zip(order) {
         *slot = run[j];
     }
+    start + k
+}
+
+/// Which `k` of `g` places in a row to take so that the choice is its own mirror image
+/// (place j taken with place g − 1 − j; `k` even unless `g` is odd, whose middle place is
+/// taken when `k` is odd): the k/2 pairs are spread evenly over the g/2 pairs, outermost
+/// first (pair j taken when round((j + 1) p / h) > round(j p / h), p = k/2, h = g/2).
+fn mirrored_spread(g: usize, k: usize) -> Vec<bool> {
+    debug_assert!(k <= g && (!g.is_multiple_of(2) || k.is_multiple_of(2)));
+    let (h, p) = (g / 2, k / 2);
+    let rounded = |j: usize| (2 * j * p + h) / (2 * h.max(1));
+    let mut taken = vec![false; g];
+    for j in 0..h {
+        if rounded(j + 1) > rounded(j) {
+            taken[j] = true;
+            taken[g - 1 - j] = true;
+        }
+    }
+    if g % 2 == 1 {
+        taken[h] = k % 2 == 1;
+    }
+    taken
 }
 
 fn check_box(what: &str, lower: &Vector, upper: &Vector) -> Result<(), String> {
@@ -478,30 +518,54 @@ fn check_box(what: &str, lower: &Vector, upper: &Vector) -> Result<(), String> {
 
 #[cfg(test)]
 mod tests {
-    use super::spread_tied_choice;
+    use super::{choose_kept, mirrored_spread};
 
     #[test]
-    fn kept_particles_of_a_tied_row_are_spread_along_it() {
-        // Two particles cut less (kept first), then a row of 8 cut alike of which 5 are kept.
+    fn a_mirrored_spread_takes_k_places_symmetric_about_the_middle() {
+        for g in 1..14 {
+            for k in (0..=g).filter(|k| g % 2 == 1 || k % 2 == 0) {
+                let taken = mirrored_spread(g, k);
+                assert_eq!(taken.iter().filter(|&&t| t).count(), k, "{k} of {g}");
+                assert!((0..g).all(|j| taken[j] == taken[g - 1 - j]), "{k} of {g}: {taken:?}");
+            }
+        }
+        let places = |taken: Vec<bool>| (0..taken.len()).filter(|&j| taken[j]).collect::<Vec<_>>();
+        assert_eq!(places(mirrored_spread(8, 4)), vec![0, 2, 5, 7]);
+        assert_eq!(places(mirrored_spread(8, 6)), vec![0, 1, 3, 4, 6, 7]);
+        assert_eq!(places(mirrored_spread(5, 3)), vec![0, 2, 4]);
+    }
+
+    #[test]
+    fn an_odd_count_over_an_even_tied_row_moves_to_the_nearer_even_one() {
+        // Two particles cut less (kept first), then a row of 8 cut alike: 5.0 of its particles'
+        // worth is free, so 6 are kept (4 and 6 are as near; the larger wins), mirror images.
+        let row = |cut: &mut Vec<(f64, usize)>| cut.extend((0..8).map(|i| (0.625, i)));
         let mut cut: Vec<(f64, usize)> = vec![(0.9, 100), (0.9, 101)];
-        cut.extend((0..8).map(|i| (0.625, i)));
-        spread_tied_choice(&mut cut, 7);
+        row(&mut cut);
+        assert_eq!(choose_kept(&mut cut, 7.0), 8);
         assert_eq!(&cut[..2], &[(0.9, 100), (0.9, 101)]);
-        let mut kept: Vec<usize> = cut[2..7].iter().map(|c| c.1).collect();
+        let mut kept: Vec<usize> = cut[2..8].iter().map(|c| c.1).collect();
         kept.sort();
-        assert_eq!(kept, vec![0, 2, 3, 5, 7]);
+        assert_eq!(kept, vec![0, 1, 3, 4, 6, 7]);
         let mut all: Vec<usize> = cut[2..].iter().map(|c| c.1).collect();
         all.sort();
         assert_eq!(all, (0..8).collect::<Vec<_>>());
+        // 4.6 of the row's worth: 4 (nearer than 6).
+        let mut cut: Vec<(f64, usize)> = vec![(0.9, 100), (0.9, 101)];
+        row(&mut cut);
+        assert_eq!(choose_kept(&mut cut, 6.6), 6);
+        let mut kept: Vec<usize> = cut[2..6].iter().map(|c| c.1).collect();
+        kept.sort();
+        assert_eq!(kept, vec![0, 2, 5, 7]);
     }
 
     #[test]
     fn a_choice_that_ends_between_parts_is_left_alone() {
         let before = vec![(0.9, 3), (0.5, 1), (0.5, 2)];
         let mut cut = before.clone();
-        spread_tied_choice(&mut cut, 1);
+        assert_eq!(choose_kept(&mut cut, 1.2), 1);
         assert_eq!(cut, before);
-        spread_tied_choice(&mut cut, 3);
+        assert_eq!(choose_kept(&mut cut, 2.9), 3);
         assert_eq!(cut, before);
     }
 }
