@@ -56,11 +56,13 @@ def late_mean_load(sim, body, duration):
 @pytest.mark.parametrize("shape", ["box", "disc"])
 def test_fixed_body_in_still_water_feels_the_buoyancy_2d(shape):
     """2D at H/40, 1 s, averaged over the second half: vertical force = ρ0 g V within 0.5%
-    (issue 3's bound; issue 5 asks 1%; measured 1.0030 box, 1.0021 disc), horizontal force and
+    (issue 3's bound; issue 5 asks 1%; measured 1.0030 box, 0.9969 disc), horizontal force and
     torque about the centre under 1% of ρ0 g V (times the size for the torque; that of the
     pressures read at the elements, the default, measured −5e-15 for the box and 0 for the disc,
     whose normals all pass through its centre). The fluid the scene cuts out leaves the body's
-    own volume free to within half a particle's."""
+    own volume free to within a particle's: the disc's ring of 8 cells cut alike, of which 7
+    particles' worth is free, keeps all 8 (mirror pairs need an even count; 1.05 particles
+    over, 1.0% of V). With 7 of them, one side's missing, the disc read 1.0021."""
     sim, body, centre, volume, size = tank_with_fixed_body(2, shape, 40)
     free = 1.0 - sim.n_particles * sim.weights.mean()
     buoyancy = RHO * G * volume
@@ -68,8 +70,8 @@ def test_fixed_body_in_still_water_feels_the_buoyancy_2d(shape):
     print(f"2D {shape}, H/40: free volume / V = {free / volume:.4f}, "
           f"Fz / (ρ g V) = {force[1] / buoyancy:.4f}, "
           f"torque / (ρ g V size) = {torque[0] / (buoyancy * size):.1e}")
-    # Half a particle from rounding the count, and the sub-lattice's sampling.
-    assert abs(free - volume) < 0.6 * sim.weights.mean()
+    # A particle from the even count of a mirror-paired run, and the sub-lattice's sampling.
+    assert abs(free - volume) < 1.2 * sim.weights.mean()
     assert abs(force[1] / buoyancy - 1.0) < 0.005
     assert abs(force[0]) < 0.01 * buoyancy
     assert abs(torque[0]) < 0.01 * buoyancy * size

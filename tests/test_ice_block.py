@@ -144,7 +144,7 @@ def test_ice_block_stays_upright(aspect, per_thickness):
     every case). The 1:1 block at t/8 tilted 0.020 rad when its cut-out kept 5 of the 8
     particles of the lattice row its bottom cuts (each cell a third inside), which no choice
     can make mirror images of each other; held upright the pressures read under it then gave
-    +0.044 N·m/m. It keeps 6 of them now, mirror images, with the volume of 5."""
+    +0.044 N·m/m. It keeps 6 of them now, in mirror pairs."""
     _, _, largest_tilt = floats_at_rest_2d(aspect, per_thickness)
     assert largest_tilt < math.radians(1.0)
 

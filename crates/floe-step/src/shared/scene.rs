@@ -50,6 +50,19 @@ pub const BODY_CLEARANCE: f64 = 0.5;
 /// is measured (8² in 2D, 8³ in 3D).
 pub const CELL_SAMPLES: usize = 8;
 
+/// Whether the cut-out keeps the particles of a run of cells cut alike in mirror pairs about
+/// the body's vertical axis ([`choose_kept`]): in 2D, where without them a square tilted
+/// (0.020 rad in 1.5 s, the 1:1 ice block at t/8) and a square held at 45° felt a torque. Not
+/// in 3D (point reflections about the axis; particle order there): there the pairs, with
+/// their even count, moved the sphere's force in still water from 1.0022 to 1.0053 of ρgV
+/// (H/24, past issue 3's 0.5%), while the slabs stayed upright without them (under 0.006 rad).
+const MIRROR_PAIRS: bool = DIM == 2;
+
+/// A point closer than this many Δx to a body's surface lies on it (round-off): a sample
+/// point of the cut-out there counts half outside, a kept particle there is pushed out along
+/// the nearest element's normal.
+const ON_SURFACE: f64 = 1e-9;
+
 impl SceneBuilder {
     /// An empty scene of particle spacing `dx` with the default settings.
     pub fn new(dx: f64) -> Self {
@@ -341,13 +354,15 @@ impl SceneBuilder {
     }
 
     /// Cuts the fluid out of the bodies (issue 5, item 3) so that the volume it leaves free is
-    /// the bodies' own to within half a particle's: the part of each particle's lattice cell
+    /// the bodies' own to within a particle's: the part of each particle's lattice cell
     /// (Δx^d around it) outside a body is measured on a sub-lattice of [`CELL_SAMPLES`] points
     /// per axis, and of the particles whose cells the surface cuts, the round(Σ outside parts)
-    /// with the largest outside parts are kept, mirror-symmetrically where a row is cut alike
-    /// ([`choose_kept`]); the rest are marked for removal (the returned flags). The kept ones
-    /// share Σ outside parts × Δx^d as their volumes (each within ½ particle / their number of
-    /// Δx^d), so that the fluid's volume is the free volume exactly. A kept particle closer
+    /// with the largest outside parts are kept, in mirror pairs where a run of cells is cut
+    /// alike, whose count may then be one more or one less ([`choose_kept`]); the rest are
+    /// marked for removal (the returned flags). The kept particles keep their volume Δx^d:
+    /// scaling the volumes so that the fluid's volume was the free volume exactly moved a fixed
+    /// disc's force by more than the one particle's volume is worth (by 0.9% sharing it among
+    /// the particles of the cut cells, by −0.24% among all the fill's). A kept particle closer
     /// than [`BODY_CLEARANCE`] Δx to the surface is pushed out along the surface normal to that
     /// distance. (The hydraulic force on a body follows the volume the fluid leaves free, so a
     /// plain clearance, or the lattice count of the points outside, would be off by a few %
@@ -370,20 +385,25 @@ impl SceneBuilder {
                     return if inside { 0.0 } else { 1.0 };
                 }
                 let n = CELL_SAMPLES;
-                let mut outside = 0usize;
+                let mut outside = 0.0;
                 let mut index = [0usize; DIM];
                 loop {
                     let mut p = *x;
                     for d in 0..DIM {
                         p[d] += ((index[d] as f64 + 0.5) / n as f64 - 0.5) * dx;
                     }
-                    if !body.shape.project_point(&origin, &rotation, &p).0 {
-                        outside += 1;
+                    // A sample on the surface (a face through the sub-lattice, as a square's
+                    // at 45° is) counts half: its side by round-off made mirror cells differ.
+                    let (inside, nearest) = body.shape.project_point(&origin, &rotation, &p);
+                    if (p - nearest).norm() <= ON_SURFACE * dx {
+                        outside += 0.5;
+                    } else if !inside {
+                        outside += 1.0;
                     }
                     let mut axis = 0;
                     loop {
                         if axis == DIM {
-                            return outside as f64 / (n as f64).powi(DIM as i32);
+                            return outside / (n as f64).powi(DIM as i32);
                         }
                         index[axis] += 1;
                         if index[axis] < n {
@@ -394,8 +414,9 @@ impl SceneBuilder {
                     }
                 }
             };
-            // (outside part, particle) of every particle whose cell the surface may cut.
-            let mut cut: Vec<(f64, usize)> = Vec::new();
+            // (outside part, (place about the centre, particle)) of every particle whose cell
+            // the surface may cut.
+            let mut cut: Vec<(f64, ([i64; DIM + 1], usize))> = Vec::new();
             for (a, x) in self.particles.position.iter().enumerate() {
                 // Across a periodic boundary the particle's image nearest the body counts.
                 let x = &periodic.image_near(&body.state.com, x);
@@ -404,33 +425,26 @@ impl SceneBuilder {
                 }
                 let part = outside_part(x);
                 if part < 1.0 {
-                    cut.push((part, a));
+                    let order = if MIRROR_PAIRS { mirror_order(&(x - body.state.com), dx) } else { [0; DIM + 1] };
+                    cut.push((part, (order, a)));
                 }
             }
             let free = cut.iter().map(|c| c.0).sum::<f64>();
             cut.sort_by(|p, q| q.0.total_cmp(&p.0).then(p.1.cmp(&q.1)));
-            let keep = choose_kept(&mut cut, free);
-            for &(_, a) in &cut[keep..] {
+            let keep = choose_kept(&mut cut, free, MIRROR_PAIRS);
+            for &(_, (_, a)) in &cut[keep..] {
                 removed[a] = true;
             }
-            if keep > 0 {
-                // The kept particles share the volume the fluid leaves free exactly.
-                let share = free / keep as f64;
-                for &(_, a) in &cut[..keep] {
-                    self.particles.volume[a] *= share;
-                }
-            }
-            for &(_, a) in &cut[..keep] {
+            for &(_, (_, a)) in &cut[..keep] {
                 let mut image = periodic.image_near(&body.state.com, &self.particles.position[a]);
                 let x = &mut image;
                 let (inside, nearest) = body.shape.project_point(&origin, &rotation, x);
                 let away = *x - nearest;
                 let distance = away.norm();
-                if inside && distance > 0.0 {
-                    // A kept particle whose centre lies in the body (its cell mostly outside):
-                    // out through the nearest point of the surface.
-                    *x = nearest - away * (clearance / distance);
-                } else if distance == 0.0 {
+                if distance <= ON_SURFACE * dx {
+                    // On the surface to round-off, `away` has no direction: along the normal
+                    // of the nearest element (with `away`'s, the lattice points that lie on a
+                    // square's faces at 45° went in directions that broke its mirror image).
                     let normal = match coupling.element_ranges[i].clone().min_by(|&k, &l| {
                         let dk = (self.elements.position[k] - nearest).norm_squared();
                         let dl = (self.elements.position[l] - nearest).norm_squared();
@@ -440,6 +454,10 @@ impl SceneBuilder {
                         None => continue,
                     };
                     *x = nearest + normal * clearance;
+                } else if inside {
+                    // A kept particle whose centre lies in the body (its cell mostly outside):
+                    // out through the nearest point of the surface.
+                    *x = nearest - away * (clearance / distance);
                 } else if distance < clearance {
                     *x = nearest + away * (clearance / distance);
                 }
@@ -450,17 +468,18 @@ impl SceneBuilder {
     }
 }
 
-/// Chooses the particles of `cut` (sorted by outside part, largest first, then by particle
-/// index) that stay: the first round(`free`) of it, reordered so that where they end inside a
-/// run of equal parts (a row of cells that a face cuts alike) the kept ones of the run are
-/// mirror images of each other along it (index order, i.e. along the row) and spread evenly
-/// over it, instead of being its first k. Keeping, say, 20 of the 32 particles under a wide
-/// block from one end left the other side empty, and the block tilted in still water; an
-/// uneven choice of 5 of the 8 under a square tilted it too (the first moment of the missing
-/// particles about the row's centre, ½ Δx, gave 0.04 N·m/m). An odd count over an even run
-/// has no mirror-symmetric choice, so there the count moves to the nearer even one (the
-/// larger on a tie). Returns how many are kept; the rest (`cut[keep..]`) are removed.
-fn choose_kept(cut: &mut [(f64, usize)], free: f64) -> usize {
+/// Chooses the particles of `cut` that stay: `cut` is sorted by outside part, largest first,
+/// then by [`mirror_order`], so that in a run of equal parts (cells a face cuts alike) place j
+/// and place g − 1 − j are mirror images about the body's centre. The first round(`free`)
+/// stay, reordered so that where they end inside such a run the kept ones of the run are
+/// mirror pairs spread evenly over it ([`mirrored_spread`]) instead of its first k. Keeping,
+/// say, 20 of the 32 particles under a wide block from one end left the other side empty, and
+/// the block tilted in still water; 5 of the 8 under a square, which cannot be mirror pairs,
+/// tilted it too (0.020 rad in 1.5 s). So an odd count over an even run moves to the nearer
+/// even one (the larger on a tie). Without `mirror_pairs` ([`MIRROR_PAIRS`] in 3D) the kept
+/// ones of the run are every (g/k)-th in `cut`'s order ([`even_spread`]) and the count stays.
+/// Returns how many are kept; the rest (`cut[keep..]`) go.
+fn choose_kept<T: Copy>(cut: &mut [(f64, T)], free: f64, mirror_pairs: bool) -> usize {
     let keep = (free.round() as usize).min(cut.len());
     if keep == 0 || keep >= cut.len() || cut[keep].0 != cut[keep - 1].0 {
         return keep;
@@ -470,17 +489,45 @@ fn choose_kept(cut: &mut [(f64, usize)], free: f64) -> usize {
     let end = cut.iter().rposition(|c| c.0 == part).map_or(cut.len(), |i| i + 1);
     let g = end - start;
     let mut k = keep - start;
-    if g.is_multiple_of(2) && !k.is_multiple_of(2) {
+    if mirror_pairs && g.is_multiple_of(2) && !k.is_multiple_of(2) {
         let wanted = free - start as f64;
         k = if (k + 1) as f64 - wanted <= wanted - (k - 1) as f64 { k + 1 } else { k - 1 };
     }
-    let kept = mirrored_spread(g, k);
+    let kept = if mirror_pairs { mirrored_spread(g, k) } else { even_spread(g, k) };
     let run = cut[start..end].to_vec();
     let order = (0..g).filter(|&j| kept[j]).chain((0..g).filter(|&j| !kept[j]));
     for (slot, j) in cut[start..end].iter_mut().zip(order) {
         *slot = run[j];
     }
     start + k
+}
+
+/// The key that orders a run of equally cut cells for [`choose_kept`]: from the cell's
+/// `offset` from the body's centre, in units of [`ON_SURFACE`] Δx (so that round-off cannot
+/// order two mirror images differently), its side of the vertical axis s (the sign of the
+/// first non-zero horizontal coordinate, 0 on the axis), then its height (its depth where
+/// s < 0), then its horizontal
+/// coordinates. Reversing the order then maps every cell to its mirror image about the
+/// vertical axis (2D) or to its point reflection about it (3D), so that a choice of mirror
+/// pairs puts no moment of a vertical load about the centre; and the pairs come from the top
+/// down, so that spreading them evenly over the run spreads them over its height too.
+fn mirror_order(offset: &Vector, dx: f64) -> [i64; DIM + 1] {
+    let place = |v: f64| (v / (ON_SURFACE * dx)).round() as i64;
+    let mut key = [0i64; DIM + 1];
+    for d in 0..DIM - 1 {
+        key[2 + d] = place(offset[d]);
+    }
+    let side = key[2..].iter().find(|&&k| k != 0).map_or(0, |k| k.signum());
+    key[0] = side;
+    key[1] = if side < 0 { -1 } else { 1 } * place(offset[DIM - 1]);
+    key
+}
+
+/// Which `k` of `g` places in a row to take, every (g/k)-th: place j when
+/// round((j + 1) k / g) > round(j k / g).
+fn even_spread(g: usize, k: usize) -> Vec<bool> {
+    let rounded = |j: usize| (2 * j * k + g) / (2 * g);
+    (0..g).map(|j| rounded(j + 1) > rounded(j)).collect()
 }
 
 /// Which `k` of `g` places in a row to take so that the choice is its own mirror image
@@ -518,7 +565,47 @@ fn check_box(what: &str, lower: &Vector, upper: &Vector) -> Result<(), String> {
 
 #[cfg(test)]
 mod tests {
-    use super::{choose_kept, mirrored_spread};
+    use super::{choose_kept, mirror_order, mirrored_spread, Vector, DIM};
+
+    #[test]
+    fn every_mirrored_choice_of_cells_in_mirror_order_is_its_own_mirror_image() {
+        // Cells of a lattice about a centre through a column of cells, mirrored as the scene's
+        // cut-out sees them: its own positions, round-off apart.
+        let dx = 0.01;
+        let mut cells: Vec<Vector> = Vec::new();
+        for i in -3..=3 {
+            for j in 0..3 {
+                for l in 0..(if DIM == 3 { 3 } else { 1 }) {
+                    let coordinate = [i as f64 * dx, (l as f64 - 1.0) * dx, (j as f64 + 0.5) * dx];
+                    let mut cell = Vector::zeros();
+                    for d in 0..DIM - 1 {
+                        cell[d] = coordinate[d];
+                    }
+                    cell[DIM - 1] = coordinate[2];
+                    cells.push(cell);
+                }
+            }
+        }
+        let mirror = |x: &Vector| {
+            let mut image = -*x * (1.0 + 1e-15);
+            image[DIM - 1] = x[DIM - 1];
+            mirror_order(&image, dx)
+        };
+        let mut order: Vec<[i64; DIM + 1]> = cells.iter().map(|x| mirror_order(x, dx)).collect();
+        order.sort();
+        let images: Vec<[i64; DIM + 1]> = cells.iter().map(mirror).collect();
+        assert!(images.iter().all(|k| order.contains(k)), "round-off moved an image");
+        let g = order.len();
+        for k in (0..=g).filter(|k| g % 2 == 1 || k % 2 == 0) {
+            let taken = mirrored_spread(g, k);
+            let chosen: Vec<usize> = (0..g).filter(|&j| taken[j]).collect();
+            for &j in &chosen {
+                let x = cells.iter().find(|x| mirror_order(x, dx) == order[j]).unwrap();
+                let image = order.iter().position(|o| *o == mirror(x)).unwrap();
+                assert!(taken[image], "{k} of {g}: place {j} taken, its image {image} not");
+            }
+        }
+    }
 
     #[test]
     fn a_mirrored_spread_takes_k_places_symmetric_about_the_middle() {
@@ -542,7 +629,7 @@ mod tests {
         let row = |cut: &mut Vec<(f64, usize)>| cut.extend((0..8).map(|i| (0.625, i)));
         let mut cut: Vec<(f64, usize)> = vec![(0.9, 100), (0.9, 101)];
         row(&mut cut);
-        assert_eq!(choose_kept(&mut cut, 7.0), 8);
+        assert_eq!(choose_kept(&mut cut, 7.0, true), 8);
         assert_eq!(&cut[..2], &[(0.9, 100), (0.9, 101)]);
         let mut kept: Vec<usize> = cut[2..8].iter().map(|c| c.1).collect();
         kept.sort();
@@ -553,19 +640,32 @@ mod tests {
         // 4.6 of the row's worth: 4 (nearer than 6).
         let mut cut: Vec<(f64, usize)> = vec![(0.9, 100), (0.9, 101)];
         row(&mut cut);
-        assert_eq!(choose_kept(&mut cut, 6.6), 6);
+        assert_eq!(choose_kept(&mut cut, 6.6, true), 6);
         let mut kept: Vec<usize> = cut[2..6].iter().map(|c| c.1).collect();
         kept.sort();
         assert_eq!(kept, vec![0, 2, 5, 7]);
     }
 
     #[test]
+    fn without_mirror_pairs_the_kept_particles_of_a_tied_row_are_spread_along_it() {
+        let mut cut: Vec<(f64, usize)> = vec![(0.9, 100), (0.9, 101)];
+        cut.extend((0..8).map(|i| (0.625, i)));
+        assert_eq!(choose_kept(&mut cut, 7.0, false), 7);
+        assert_eq!(&cut[..2], &[(0.9, 100), (0.9, 101)]);
+        let mut kept: Vec<usize> = cut[2..7].iter().map(|c| c.1).collect();
+        kept.sort();
+        assert_eq!(kept, vec![0, 2, 3, 5, 7]);
+    }
+
+    #[test]
     fn a_choice_that_ends_between_parts_is_left_alone() {
-        let before = vec![(0.9, 3), (0.5, 1), (0.5, 2)];
-        let mut cut = before.clone();
-        assert_eq!(choose_kept(&mut cut, 1.2), 1);
-        assert_eq!(cut, before);
-        assert_eq!(choose_kept(&mut cut, 2.9), 3);
-        assert_eq!(cut, before);
+        for mirror_pairs in [true, false] {
+            let before = vec![(0.9, 3), (0.5, 1), (0.5, 2)];
+            let mut cut = before.clone();
+            assert_eq!(choose_kept(&mut cut, 1.2, mirror_pairs), 1);
+            assert_eq!(cut, before);
+            assert_eq!(choose_kept(&mut cut, 2.9, mirror_pairs), 3);
+            assert_eq!(cut, before);
+        }
     }
 }
