@@ -124,8 +124,9 @@ CASES_2D = [(1.0, 8), (1.0, 16), (4.0, 8), (4.0, 16)]
 @pytest.mark.parametrize(("aspect", "per_thickness"), [case_2d(*c) for c in CASES_2D])
 def test_ice_block_floats_at_its_archimedes_draft_and_stays_still(aspect, per_thickness):
     """2D, run 1.5 s: the draft within 1% of 0.917 t and a drift under 1% of t per second.
-    Measured (draft error, drift, largest tilt) since the cut-out keeps mirror images and
-    shares the free volume exactly (2026-12-25): 1:1 t/8 −0.47%, 0.26%/s, 0.0000 rad; t/16
+    Measured (draft error, drift, largest tilt) since the cut-out keeps mirror pairs (2026-12-25;
+    the row under the 1:1 block at t/8 keeps 6 of its 8 particles for 5 particles' worth of
+    free volume, which puts it higher): 1:1 t/8 +0.86%, 0.049%/s, 0.0000 rad; t/16
     +0.06%, 0.011%/s, 0.0000 rad; 4:1 t/8 −0.48%, 0.030%/s, 0.0000 rad; t/16 +0.38%, 0.003%/s,
     0.0000 rad. Before (the same pressure-read torque, the kept particles spread without
     symmetry and counted to the nearest whole): 1:1 t/8 −0.57%, 0.37%/s, 0.020 rad; t/16
