@@ -506,11 +506,11 @@ fn choose_kept<T: Copy>(cut: &mut [(f64, T)], free: f64, mirror_pairs: bool) -> 
 /// `offset` from the body's centre, in units of [`ON_SURFACE`] Δx (so that round-off cannot
 /// order two mirror images differently), its side of the vertical axis s (the sign of the
 /// first non-zero horizontal coordinate, 0 on the axis), then its height (its depth where
-/// s < 0), then its horizontal
-/// coordinates. Reversing the order then maps every cell to its mirror image about the
-/// vertical axis (2D) or to its point reflection about it (3D), so that a choice of mirror
-/// pairs puts no moment of a vertical load about the centre; and the pairs come from the top
-/// down, so that spreading them evenly over the run spreads them over its height too.
+/// s < 0), then its horizontal coordinates. Reversing the order then maps every cell to its
+/// mirror image about the vertical axis (2D) or to its point reflection about it (3D), so
+/// that a choice of mirror pairs puts no moment of a vertical load about the centre; and the
+/// pairs come from the top down, so that spreading them evenly over the run spreads them over
+/// its height too.
 fn mirror_order(offset: &Vector, dx: f64) -> [i64; DIM + 1] {
     let place = |v: f64| (v / (ON_SURFACE * dx)).round() as i64;
     let mut key = [0i64; DIM + 1];
@@ -532,8 +532,8 @@ fn even_spread(g: usize, k: usize) -> Vec<bool> {
 
 /// Which `k` of `g` places in a row to take so that the choice is its own mirror image
 /// (place j taken with place g − 1 − j; `k` even unless `g` is odd, whose middle place is
-/// taken when `k` is odd): the k/2 pairs are spread evenly over the g/2 pairs, outermost
-/// first (pair j taken when round((j + 1) p / h) > round(j p / h), p = k/2, h = g/2).
+/// taken when `k` is odd): the k/2 pairs are spread evenly over the g/2 pairs in the row's
+/// order (pair j taken when round((j + 1) p / h) > round(j p / h), p = k/2, h = g/2).
 fn mirrored_spread(g: usize, k: usize) -> Vec<bool> {
     debug_assert!(k <= g && (!g.is_multiple_of(2) || k.is_multiple_of(2)));
     let (h, p) = (g / 2, k / 2);
