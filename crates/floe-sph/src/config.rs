@@ -98,7 +98,7 @@ pub enum Transport {
 /// [`FluidConfig::validate`] before use.
 #[derive(Clone, Debug, PartialEq)]
 pub struct FluidConfig {
-    /// Initial particle spacing Δx [m].
+    /// Initial particle spacing Δx \[m\].
     pub dx: f64,
     /// Smoothing length over spacing, h/Δx (typically 1.2–1.5).
     pub h_factor: f64,
@@ -191,7 +191,7 @@ impl FluidConfig {
         }
     }
 
-    /// Smoothing length h [m].
+    /// Smoothing length h \[m\].
     pub fn h(&self) -> f64 {
         self.h_factor * self.dx
     }

@@ -27,7 +27,7 @@ pub struct StepError {
     pub particle: u32,
     /// Number of the step that failed (steps completed before it).
     pub step: u64,
-    /// Simulated time at the start of the failed step [s].
+    /// Simulated time at the start of the failed step \[s\].
     pub time: f64,
     /// Human-readable details (values, positions).
     pub detail: String,

@@ -8,7 +8,7 @@ use super::math::Vector;
 /// body) element k belongs to, so loads can be summed per wall.
 #[derive(Clone, Debug, Default)]
 pub struct Elements {
-    /// Element centres p_k [m].
+    /// Element centres p_k \[m\].
     pub position: Vec<Vector>,
     /// Unit normals n_k, pointing into the fluid.
     pub normal: Vec<Vector>,

@@ -8,11 +8,11 @@ use crate::config::Transport;
 /// neighbours close in memory.
 #[derive(Clone, Debug, Default)]
 pub struct Particles {
-    /// Positions x_a [m].
+    /// Positions x_a \[m\].
     pub position: Vec<Vector>,
     /// Weights ω_a (volumes) [m^d].
     pub volume: Vec<f64>,
-    /// Masses m_a = ρ_a ω_a [kg] (per metre of span in 2D).
+    /// Masses m_a = ρ_a ω_a \[kg\] (per metre of span in 2D).
     pub mass: Vec<f64>,
     /// Momenta m_a u_a.
     pub momentum: Vec<Vector>,

@@ -512,14 +512,14 @@ impl FluidSolver {
     ///
     /// with `G_ak = s_k W_ak n_k` and γ̂ = 1 for the conservative walls (eq. 3.70 exactly).
     /// With the consistent walls a particle a with walls in reach and no free surface near
-    /// (weight β_a, see [`FREE_SURFACE_GAP`]) takes instead
+    /// (weight β_a, see `FREE_SURFACE_GAP`) takes instead
     /// `d(mu)_a/dt = β_a λ M_a⁻¹ D_a + (1 − β_a) F_a/γ̂_a
     ///               + 1/γ̂_a ω_a Σ_k 2 (P*_ak − β_a P(ρ_a + ∇ρ_a·d_ak)) G_ak + m_a g`,
     /// with `F_a` the pair sum above, `D_a = F_a + 2 ω_a P_a Σ_b ω_b ∇_a W_ab` its difference
     /// form (zero for uniform pressure), `M_a = Σ_b ω_b ∇_a W_ab ⊗ (x_b − x_a)` and λ the bulk
     /// lattice moment: for a linear pressure field the pressure force is then `−λ ω_a ∇P`
     /// next to walls as in the bulk, so hydrostatic water has a discrete rest state. Where
-    /// `M_a` is nearly singular (see [`renormalisation`]), `M_a⁻¹` is its pseudo-inverse and
+    /// `M_a` is nearly singular (see `renormalisation`), `M_a⁻¹` is its pseudo-inverse and
     /// the β_a-terms taken off `F_a` and the wall terms are projected onto the directions it
     /// resolves (`P_a F_a`, `P_a G_ak`): along the others the force stays conservative.
     /// Each pair flux is computed once, with the lower index as the left state, and added to

@@ -31,11 +31,11 @@ pub struct Checkpoint {
     pub element_normal: Vec<Vector>,
     /// See `element_position`.
     pub element_velocity: Vec<Vector>,
-    /// Simulated time [s].
+    /// Simulated time \[s\].
     pub time: f64,
     /// Completed steps.
     pub step: u64,
-    /// Last time step [s].
+    /// Last time step \[s\].
     pub last_dt: f64,
     /// Neighbour-list rebuilds so far (sets the steps that reorder the particles).
     pub rebuilds: u64,
@@ -222,11 +222,11 @@ impl Simulation {
 pub struct DemCheckpoint {
     /// State of every body (walls included).
     pub states: Vec<BodyState>,
-    /// Simulated time [s].
+    /// Simulated time \[s\].
     pub time: f64,
     /// Completed steps.
     pub steps: u64,
-    /// Last time step [s].
+    /// Last time step \[s\].
     pub last_dt: f64,
     /// Contact impulse every body received since the start [N·s].
     pub impulses: Vec<Vector>,

@@ -155,7 +155,7 @@ fn film_pressures(elements: &Elements, solver: &FluidSolver, first: usize, readi
 ///
 /// A body with an element in a film (weight `W`, the largest [`film_weight`] of its
 /// elements) is read by the particles' pressures: each of its elements takes the load
-/// `(1 − W) L_k + W λ p_k s_k n_k`, with `p_k` its film pressure ([`film_pressures`]) and λ
+/// `(1 − W) L_k + W λ p_k s_k n_k`, with `p_k` its film pressure (`film_pressures`) and λ
 /// the bulk lattice moment ([`FluidSolver::lattice_moment`]; the particle pressures of water
 /// at rest rise by ρ g / λ per metre, of which the scheme's pressure force reads λ). The
 /// difference from `L_k` goes to the surface that element faces, or, for an element facing

@@ -49,13 +49,13 @@ pub struct Simulation {
     pub elements: Elements,
     /// The walls.
     pub walls: Vec<WallInfo>,
-    /// Simulated time [s].
+    /// Simulated time \[s\].
     pub time: f64,
     /// Completed steps.
     pub step: u64,
-    /// Last time step taken [s].
+    /// Last time step taken \[s\].
     pub last_dt: f64,
-    /// Smallest time step allowed before the run is stopped [s].
+    /// Smallest time step allowed before the run is stopped \[s\].
     pub min_dt: f64,
     /// Domain bounds (None: unbounded); not checked along periodic axes.
     pub domain: Option<(Vector, Vector)>,
