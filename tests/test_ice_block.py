@@ -109,12 +109,10 @@ def floats_at_rest_2d(aspect, per_thickness):
     return floats_at_rest(aspect, per_thickness, 1.5)
 
 
-def case_2d(aspect, per_thickness, xfail=None):
-    """A 2D case in its own `xdist_group`, expected to fail for the reason `xfail` if given."""
-    marks = [pytest.mark.xdist_group(f"ice-{aspect:g}-{per_thickness}")]
-    if xfail is not None:
-        marks.append(pytest.mark.xfail(strict=True, reason=xfail))
-    return pytest.param(aspect, per_thickness, marks=marks)
+def case_2d(aspect, per_thickness):
+    """A 2D case in its own `xdist_group`."""
+    return pytest.param(aspect, per_thickness,
+                        marks=pytest.mark.xdist_group(f"ice-{aspect:g}-{per_thickness}"))
 
 
 CASES_2D = [(1.0, 8), (1.0, 16), (4.0, 8), (4.0, 16)]

@@ -533,20 +533,16 @@ fn even_spread(g: usize, k: usize) -> Vec<bool> {
 /// Which `k` of `g` places in a row to take so that the choice is its own mirror image
 /// (place j taken with place g − 1 − j; `k` even unless `g` is odd, whose middle place is
 /// taken when `k` is odd): the k/2 pairs are spread evenly over the g/2 pairs in the row's
-/// order (pair j taken when round((j + 1) p / h) > round(j p / h), p = k/2, h = g/2).
+/// order ([`even_spread`] of the pairs).
 fn mirrored_spread(g: usize, k: usize) -> Vec<bool> {
     debug_assert!(k <= g && (!g.is_multiple_of(2) || k.is_multiple_of(2)));
-    let (h, p) = (g / 2, k / 2);
-    let rounded = |j: usize| (2 * j * p + h) / (2 * h.max(1));
     let mut taken = vec![false; g];
-    for j in 0..h {
-        if rounded(j + 1) > rounded(j) {
-            taken[j] = true;
-            taken[g - 1 - j] = true;
-        }
+    for (j, pair) in even_spread(g / 2, k / 2).into_iter().enumerate() {
+        taken[j] = pair;
+        taken[g - 1 - j] = pair;
     }
     if g % 2 == 1 {
-        taken[h] = k % 2 == 1;
+        taken[g / 2] = k % 2 == 1;
     }
     taken
 }
